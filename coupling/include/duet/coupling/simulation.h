@@ -1,0 +1,71 @@
+#pragma once
+// The assembled co-simulation: one Simbody system holding the robot, gravity and the ground
+// contact, advanced by a fixed-step semi-implicit Euler loop that stops once per control
+// period to read the sensors and accept new joint commands.
+
+#include <Simbody.h>
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "duet/coupling/ground_contact.h"
+#include "duet/robot/robot.h"
+
+namespace duet::coupling {
+
+struct SimulationParams {
+  double control_period_s = 1e-3;   ///< REEM-C's 1 kHz joint-control rate
+  int substeps = 1;                 ///< integration steps per control period
+  robot::ServoParams servo;
+  GroundContactParams ground;
+  bool weld_base = false;           ///< base welded to Ground (tests, fixed-base use)
+};
+
+class CoSimulation {
+ public:
+  /// @throws duet::InputError when the robot model has no "sole_contact" collision boxes.
+  CoSimulation(std::shared_ptr<const robot::RobotModel> model, SimulationParams params = {});
+  CoSimulation(const CoSimulation&) = delete;
+  CoSimulation& operator=(const CoSimulation&) = delete;
+
+  const SimTK::MultibodySystem& system() const { return system_; }
+  const SimTK::SimbodyMatterSubsystem& matter() const { return matter_; }
+  SimTK::GeneralForceSubsystem& updForces() { return forces_; }
+  const SimTK::State& getState() const { return state_; }
+  SimTK::State& updState() { return state_; }
+  const robot::Robot& robot() const { return *robot_; }
+  const GroundContact& ground() const { return *ground_; }
+  /// Index of the contact box under each sole (0 left, 1 right) in ground().
+  int soleBox(int side) const { return sole_box_[side]; }
+  const SimulationParams& params() const { return params_; }
+  double time() const { return state_.getTime(); }
+  double integrationStep() const { return params_.control_period_s / params_.substeps; }
+
+  /// Sets the joints to q (encoder order) with zero velocity, commands q, and places the base
+  /// at (x, y) so that both soles rest on the ground at their static penetration.
+  void placeStanding(const std::vector<double>& q, double x = 0, double y = 0);
+
+  /// Advances one control period. `controller` receives the sensors read at the period's
+  /// start and may call setCommands(); new commands act from the next period (one-sample
+  /// delay, as in a sampled servo loop).
+  using Controller = std::function<void(const robot::RobotSensors&)>;
+  void advance(const Controller& controller = {});
+  /// Joint commands for the robot (see robot::Robot::setCommands).
+  void setCommands(const std::vector<double>& q_c, const std::vector<double>& qdot_c = {});
+
+ private:
+  void integrate(const SimTK::Vector& udot);
+
+  SimulationParams params_;
+  SimTK::MultibodySystem system_;
+  SimTK::SimbodyMatterSubsystem matter_;
+  SimTK::GeneralForceSubsystem forces_;
+  std::unique_ptr<robot::Robot> robot_;
+  GroundContact* ground_ = nullptr;  ///< owned by its Force::Custom
+  int sole_box_[2] = {-1, -1};
+  SimTK::State state_;
+  SimTK::Vector qdot_;  ///< scratch
+};
+
+}  // namespace duet::coupling

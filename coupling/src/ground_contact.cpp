@@ -1,0 +1,91 @@
+#include "duet/coupling/ground_contact.h"
+
+namespace duet::coupling {
+
+using SimTK::Vec2;
+using SimTK::Vec3;
+
+GroundContact::GroundContact(const SimTK::SimbodyMatterSubsystem& matter, GroundContactParams p)
+    : matter_(matter), params_(p) {}
+
+int GroundContact::addBox(SimTK::MobilizedBodyIndex body, const SimTK::Transform& X_BC,
+                          const Vec3& size) {
+  Box b{body, X_BC, {}};
+  for (int i = 0; i < 8; ++i) {
+    const Vec3 p_C((i & 1 ? 0.5 : -0.5) * size[0], (i & 2 ? 0.5 : -0.5) * size[1],
+                   (i & 4 ? 0.5 : -0.5) * size[2]);
+    b.corners.push_back(Corner{X_BC * p_C});
+  }
+  boxes_.push_back(b);
+  return int(boxes_.size()) - 1;
+}
+
+Vec3 GroundContact::cornerForce(const SimTK::State& s, const SimTK::MobilizedBody& body,
+                                const Corner& c, Vec2* anchor_out) const {
+  const Vec3 p = body.findStationLocationInGround(s, c.p_B);
+  if (p[2] >= 0) return Vec3(0);
+  const Vec3 v = body.findStationVelocityInGround(s, c.p_B);
+  const double depth = -p[2];
+  const double fn = std::max(0.0, params_.normal_stiffness_N_per_m * depth -
+                                      params_.normal_damping_N_s_per_m * v[2]);
+  const Vec2 p_t(p[0], p[1]), v_t(v[0], v[1]);
+  const Vec2 anchor = c.anchored ? c.anchor : p_t;
+  const double kt = params_.tangential_stiffness_N_per_m;
+  Vec2 ft = -kt * (p_t - anchor) - params_.tangential_damping_N_s_per_m * v_t;
+  const double limit = params_.friction_coefficient * fn;
+  const double norm = ft.norm();
+  Vec2 new_anchor = anchor;
+  if (norm > limit) {  // sliding: the force saturates and the anchor follows the corner
+    ft = norm > 0 ? ft * (limit / norm) : Vec2(0);
+    new_anchor = p_t + ft / kt;
+  }
+  if (anchor_out) *anchor_out = new_anchor;
+  return Vec3(ft[0], ft[1], fn);
+}
+
+void GroundContact::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                              SimTK::Vector_<Vec3>&, SimTK::Vector&) const {
+  for (const Box& b : boxes_) {
+    const SimTK::MobilizedBody& body = matter_.getMobilizedBody(b.body);
+    for (const Corner& c : b.corners) {
+      const Vec3 f = cornerForce(s, body, c, nullptr);
+      if (f != Vec3(0)) body.applyForceToBodyPoint(s, c.p_B, f, bodyForces);
+    }
+  }
+}
+
+SimTK::SpatialVec GroundContact::calcBoxWrenchInGround(const SimTK::State& s, int i) const {
+  const Box& b = boxes_.at(i);
+  const SimTK::MobilizedBody& body = matter_.getMobilizedBody(b.body);
+  const Vec3 origin = body.findStationLocationInGround(s, b.X_BC.p());
+  SimTK::SpatialVec w(Vec3(0), Vec3(0));
+  for (const Corner& c : b.corners) {
+    const Vec3 f = cornerForce(s, body, c, nullptr);
+    w[0] += (body.findStationLocationInGround(s, c.p_B) - origin) % f;
+    w[1] += f;
+  }
+  return w;
+}
+
+int GroundContact::findCornersInContact(const SimTK::State& s, int i) const {
+  const Box& b = boxes_.at(i);
+  const SimTK::MobilizedBody& body = matter_.getMobilizedBody(b.body);
+  int n = 0;
+  for (const Corner& c : b.corners) n += body.findStationLocationInGround(s, c.p_B)[2] < 0;
+  return n;
+}
+
+void GroundContact::commitStep(const SimTK::State& s) {
+  for (Box& b : boxes_) {
+    const SimTK::MobilizedBody& body = matter_.getMobilizedBody(b.body);
+    for (Corner& c : b.corners) {
+      Vec2 anchor;
+      const bool touching = body.findStationLocationInGround(s, c.p_B)[2] < 0;
+      if (touching) cornerForce(s, body, c, &anchor);
+      c.anchored = touching;
+      if (touching) c.anchor = anchor;
+    }
+  }
+}
+
+}  // namespace duet::coupling

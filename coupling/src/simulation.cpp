@@ -1,0 +1,79 @@
+#include "duet/coupling/simulation.h"
+
+#include "duet/constants.h"
+#include "duet/input_error.h"
+
+namespace duet::coupling {
+
+CoSimulation::CoSimulation(std::shared_ptr<const robot::RobotModel> model, SimulationParams p)
+    : params_(p), matter_(system_), forces_(system_) {
+  if (!(p.control_period_s > 0) || p.substeps < 1)
+    throw InputError("simulation: control period must be > 0 and substeps >= 1");
+  matter_.setShowDefaultGeometry(false);
+  SimTK::Force::Gravity(forces_, matter_, -SimTK::ZAxis, kGravity);
+  robot_ = std::make_unique<robot::Robot>(model, matter_, p.weld_base);
+  ground_ = new GroundContact(matter_, p.ground);
+  SimTK::Force::Custom(forces_, ground_);
+  for (const auto& c : robot_->built().collisions) {
+    if (c.shape.name != "sole_contact" || c.shape.kind != robot::ShapeKind::Box) continue;
+    const int box = ground_->addBox(c.body, c.X_BS, c.shape.size);
+    for (int side = 0; side < 2; ++side)
+      if (c.link == robot::ReemcNames::sole[side]) sole_box_[side] = box;
+  }
+  if (sole_box_[0] < 0 || sole_box_[1] < 0)
+    throw InputError(model->urdf().sourceName() +
+                     ": both sole links need a <collision name=\"sole_contact\"> box");
+  system_.realizeTopology();
+  state_ = system_.getDefaultState();
+  system_.realizeModel(state_);
+}
+
+void CoSimulation::setCommands(const std::vector<double>& q_c, const std::vector<double>& qdot_c) {
+  robot_->setCommands(state_, q_c, qdot_c);
+}
+
+void CoSimulation::placeStanding(const std::vector<double>& q, double x, double y) {
+  robot_->setJointPositions(state_, q);
+  robot_->setCommands(state_, q);
+  const auto& base = matter_.getMobilizedBody(robot_->built().root);
+  base.setQToFitTransform(state_, SimTK::Transform());
+  base.setUToFitVelocity(state_, SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0)));
+  system_.realize(state_, SimTK::Stage::Position);
+  double lowest = SimTK::Infinity;
+  for (int side = 0; side < 2; ++side)
+    lowest = std::min(lowest, robot_->findLinkTransformInGround(state_, robot::ReemcNames::sole[side]).p()[2]);
+  // Static penetration: the weight shared by the 8 sole-bottom corners.
+  double mass = matter_.calcSystemMass(state_);
+  const double depth = mass * kGravity / (8 * params_.ground.normal_stiffness_N_per_m);
+  if (!params_.weld_base)
+    base.setQToFitTransform(state_, SimTK::Transform(SimTK::Vec3(x, y, -lowest - depth)));
+  system_.realize(state_, SimTK::Stage::Position);
+}
+
+void CoSimulation::advance(const Controller& controller) {
+  for (int k = 0; k < params_.substeps; ++k) {
+    system_.realize(state_, SimTK::Stage::Acceleration);
+    if (k == 0 && controller) {
+      const SimTK::Vector udot = state_.getUDot();  // computed with the previous commands
+      controller(robot_->readSensors(state_));
+      ground_->commitStep(state_);
+      integrate(udot);
+    } else {
+      ground_->commitStep(state_);
+      integrate(state_.getUDot());
+    }
+  }
+}
+
+void CoSimulation::integrate(const SimTK::Vector& udot) {
+  // Semi-implicit (symplectic) Euler: velocities first, then positions from the new velocities.
+  const double h = integrationStep();
+  SimTK::Vector u = state_.getU() + h * udot;
+  state_.updU() = u;
+  matter_.multiplyByN(state_, false, u, qdot_);
+  state_.updQ() += h * qdot_;
+  state_.updTime() += h;
+  matter_.normalizeQuaternions(state_);
+}
+
+}  // namespace duet::coupling

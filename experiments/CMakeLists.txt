@@ -1,0 +1,9 @@
+add_library(duet_experiments
+  src/standing.cpp
+  src/bench.cpp)
+add_library(duet::experiments ALIAS duet_experiments)
+target_include_directories(duet_experiments PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(duet_experiments PUBLIC duet_coupling)
+duet_warnings(duet_experiments)

@@ -1,0 +1,19 @@
+#pragma once
+// The figures `duet bench` prints (README.md "Performance" records them).
+
+#include <memory>
+
+#include "duet/experiments/standing.h"
+
+namespace duet::experiments {
+
+struct BenchResult {
+  double forward_dynamics_us = 0;   ///< one realize(Acceleration) of robot + contact, from Position
+  double sensor_read_us = 0;        ///< one full sensor read (encoders, IMU, 4 F/T)
+  StandingResult standing;          ///< 10 s at 1 kHz control, sensors read every tick
+  StandingResult standing_fine;     ///< the same with a 10x smaller integration step
+};
+
+BenchResult runBench(std::shared_ptr<const robot::RobotModel> model, double duration_s = 10.0);
+
+}  // namespace duet::experiments

@@ -1,0 +1,41 @@
+#include "duet/experiments/bench.h"
+
+#include <chrono>
+
+namespace duet::experiments {
+namespace {
+
+template <class F>
+double timeMicroseconds(int repetitions, F&& f) {
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < repetitions; ++i) f();
+  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count() /
+         repetitions;
+}
+
+}  // namespace
+
+BenchResult runBench(std::shared_ptr<const robot::RobotModel> model, double duration_s) {
+  BenchResult b;
+  coupling::CoSimulation sim(model);
+  sim.placeStanding(standingPosture());
+  SimTK::State& s = sim.updState();
+  const auto& system = sim.system();
+  const int n = 2000;
+  b.forward_dynamics_us = timeMicroseconds(n, [&] {
+    s.updQ()[0] += 0;  // invalidates Position and above
+    system.realize(s, SimTK::Stage::Acceleration);
+  });
+  system.realize(s, SimTK::Stage::Acceleration);
+  volatile double sink = 0;
+  b.sensor_read_us = timeMicroseconds(n, [&] { sink = sink + sim.robot().readSensors(s).q[0]; });
+
+  StandingParams p;
+  p.duration_s = duration_s;
+  b.standing = runStanding(model, p);
+  p.sim.substeps = 10;
+  b.standing_fine = runStanding(model, p);
+  return b;
+}
+
+}  // namespace duet::experiments

@@ -1,0 +1,126 @@
+#pragma once
+// duet's REEM-C: the model (const, shared by runs) and its assembly into a Simbody system
+// with position-servoed joints and the robot's sensors.
+
+#include <Simbody.h>
+
+#include <array>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "duet/robot/multibody_builder.h"
+#include "duet/robot/sensors.h"
+#include "duet/robot/urdf_model.h"
+
+namespace duet::robot {
+
+/// "paper": the study's 76 kg (the URDF's torso_payload_link kept); "urdf": the 68.63 kg of
+/// the description's inertials (that link excluded).
+enum class MassModel { Paper, Urdf };
+/// @throws duet::InputError for anything but "paper" or "urdf".
+MassModel parseMassModel(const std::string& name);
+
+/// Path of duet's REEM-C URDF: $DUET_MODEL_DIR/reemc.urdf when set, else the source tree's,
+/// else the installed copy.
+std::string defaultRobotUrdf();
+
+/// Names of the REEM-C frames and joints duet relies on (one place for them).
+struct ReemcNames {
+  static const std::array<const char*, 30>& joints();  ///< encoder/command order
+  static constexpr const char* base = "base_link";
+  static constexpr const char* imu = "imu_link";
+  static constexpr const char* payload = "torso_payload_link";
+  static constexpr const char* sole[2] = {"left_sole_link", "right_sole_link"};
+  static constexpr const char* wrist_ft[2] = {"wrist_left_ft_link", "wrist_right_ft_link"};
+  static constexpr const char* hand[2] = {"hand_left_palm_link", "hand_right_palm_link"};
+  /// Joints whose mobilizer carries each sensor's wrench (as Gazebo's F/T plugin does).
+  static constexpr const char* ankle_joint[2] = {"leg_left_6_joint", "leg_right_6_joint"};
+  static constexpr const char* wrist_joint[2] = {"arm_left_7_joint", "arm_right_7_joint"};
+};
+
+/// The loaded robot description: immutable, cheap to share between runs.
+class RobotModel {
+ public:
+  /// @throws duet::InputError for a bad file or a model lacking a REEM-C frame or joint.
+  static std::shared_ptr<const RobotModel> load(const std::string& urdf_path,
+                                                MassModel mass_model = MassModel::Paper);
+  const UrdfModel& urdf() const { return urdf_; }
+  MassModel massModel() const { return mass_model_; }
+  BuildOptions buildOptions() const;
+  int numJoints() const { return int(ReemcNames::joints().size()); }
+
+ private:
+  UrdfModel urdf_;
+  MassModel mass_model_ = MassModel::Paper;
+};
+
+/// Joint position servo: every actuated joint follows its command as a critically damped
+/// second-order system, udot = w^2 (q_c - q) + 2 zeta w (qdot_c - u), prescribed as the
+/// joint's acceleration (REEM-C's joints are stiff position servos; see docs/parameters.md).
+struct ServoParams {
+  double bandwidth_rad_s = 60.0;  ///< w
+  double damping_ratio = 1.0;     ///< zeta
+};
+
+/// REEM-C added to a Simbody system. Keeps the name maps, the joint commands and the sensors.
+/// Owns no Simbody objects (the system does); must outlive the system's use.
+class Robot {
+ public:
+  /// Adds bodies, servos and decorations to `matter`. With `weld_base` the base is welded to
+  /// Ground at X_GB; otherwise it gets a Free mobilizer whose q = 0 pose is X_GB.
+  Robot(std::shared_ptr<const RobotModel> model, SimTK::SimbodyMatterSubsystem& matter,
+        bool weld_base = false, const SimTK::Transform& X_GB = SimTK::Transform(),
+        ServoParams servo = {});
+
+  const RobotModel& model() const { return *model_; }
+  const BuiltMultibody& built() const { return built_; }
+  const SimTK::MobilizedBody& body(const std::string& link) const;
+  /// Pose of a URDF link frame in Ground (Position stage).
+  SimTK::Transform findLinkTransformInGround(const SimTK::State& s, const std::string& link) const;
+
+  /// Joint positions (rad), encoder order, from the state.
+  std::vector<double> getJointPositions(const SimTK::State& s) const;
+  /// Sets joint positions and zero joint velocities in the state (initial conditions).
+  void setJointPositions(SimTK::State& s, const std::vector<double>& q) const;
+  /// Position commands (rad) and optional velocity feed-forward (rad/s), encoder order.
+  /// Invalidates the state's Dynamics stage. @throws std::invalid_argument on a size mismatch.
+  void setCommands(SimTK::State& s, const std::vector<double>& q_c,
+                   const std::vector<double>& qdot_c = {}) const;
+  const std::vector<double>& commands() const { return commands_->q; }
+
+  /// Reads all sensors. Requires the state realized to Acceleration.
+  RobotSensors readSensors(const SimTK::State& s) const;
+  /// The servo torques (N m) needed for the current motion, encoder order (Acceleration stage).
+  std::vector<double> calcServoTorques(const SimTK::State& s) const;
+
+ private:
+  struct Commands {
+    std::vector<double> q, qdot;
+  };
+  ForceTorqueSensor makeForceTorque(const char* joint, const char* frame) const;
+
+  std::shared_ptr<const RobotModel> model_;
+  const SimTK::SimbodyMatterSubsystem& matter_;
+  BuiltMultibody built_;
+  std::shared_ptr<Commands> commands_;
+  std::vector<SimTK::MobilizedBodyIndex> joint_bodies_;  ///< encoder order
+  ImuSensor imu_;
+  std::array<ForceTorqueSensor, 2> ankle_, wrist_;
+};
+
+}  // namespace duet::robot
+
+namespace duet::robot {
+
+/// What `duet model --json` reports, at the zero pose with the base frame at the origin.
+struct ModelSummary {
+  double total_mass_kg = 0;
+  SimTK::Vec3 com_zero_pose_m{0};             ///< base frame
+  std::vector<JointMobilizer> joints;         ///< encoder order
+  std::map<std::string, SimTK::Vec3> frames;  ///< left/right_sole, left/right_wrist_ft, base frame
+};
+ModelSummary calcModelSummary(std::shared_ptr<const RobotModel> model);
+
+}  // namespace duet::robot

@@ -1,0 +1,58 @@
+#pragma once
+// REEM-C's sensors, emulated from the Simbody state at the controller rate. Frames follow
+// REP-103 (x forward, y left, z up on the robot); every quantity is SI.
+
+#include <Simbody.h>
+
+#include <vector>
+
+namespace duet::robot {
+
+/// A 6-axis force/torque sensor cutting the tree at one mobilizer.
+struct ForceTorqueSensor {
+  SimTK::MobilizedBodyIndex distal;  ///< the body beyond the sensor
+  SimTK::Transform X_BS;             ///< sensor frame S on the distal body
+};
+
+/// What a F/T sensor reports, both about the sensor origin and in the sensor frame S.
+struct ForceTorqueReading {
+  /// Wrench [torque; force] the environment exerts on the distal part (its weight and inertia
+  /// compensated, as a tared and compensated sensor): the ground reaction at an ankle, the
+  /// partner's push at a wrist.
+  SimTK::SpatialVec external_S;
+  /// Raw wrench [torque; force] the distal part exerts on the proximal part through the sensor.
+  SimTK::SpatialVec raw_S;
+};
+
+struct ImuSensor {
+  SimTK::MobilizedBodyIndex body;
+  SimTK::Transform X_BI;
+};
+
+struct ImuReading {
+  SimTK::Rotation R_WI;        ///< orientation of the IMU frame in the world
+  SimTK::Vec3 w_I{0};          ///< angular velocity in the IMU frame, rad/s
+  SimTK::Vec3 f_I{0};          ///< specific force (acceleration minus gravity) in I, m/s^2
+};
+
+/// One controller tick's readings. Index 0 = left, 1 = right.
+struct RobotSensors {
+  double t = 0;                   ///< s
+  std::vector<double> q, qdot;    ///< encoders, rad and rad/s, encoder order
+  ImuReading imu;
+  ForceTorqueReading ankle[2];    ///< in the sole frames
+  ForceTorqueReading wrist[2];    ///< in the wrist F/T frames
+};
+
+/// Reads one F/T sensor. `reactions` holds matter.calcMobilizerReactionForces() output.
+/// Requires the Acceleration stage. `g_G` is the gravity vector in Ground.
+ForceTorqueReading readForceTorque(const SimTK::SimbodyMatterSubsystem& matter,
+                                   const SimTK::State& s, const ForceTorqueSensor& sensor,
+                                   const SimTK::Vector_<SimTK::SpatialVec>& reactions,
+                                   const SimTK::Vec3& g_G);
+
+/// Reads the IMU (Acceleration stage).
+ImuReading readImu(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s,
+                   const ImuSensor& imu, const SimTK::Vec3& g_G);
+
+}  // namespace duet::robot

@@ -1,0 +1,304 @@
+#include "duet/robot/urdf_model.h"
+
+#include <Eigen/Dense>
+#include <console_bridge/console.h>
+#include <tinyxml.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+
+#include "duet/input_error.h"
+
+namespace duet::robot {
+namespace {
+
+[[noreturn]] void fail(const std::string& source, const std::string& what) {
+  throw InputError(source + ": " + what);
+}
+
+/// Collects urdfdom's console_bridge errors so they can be reported as one line.
+class CapturingOutput : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty()) first_error = text;
+  }
+  std::string first_error;
+};
+
+class ScopedCapture {
+ public:
+  ScopedCapture() { console_bridge::useOutputHandler(&output_); }
+  ~ScopedCapture() { console_bridge::restorePreviousOutputHandler(); }
+  const std::string& firstError() const { return output_.first_error; }
+
+ private:
+  CapturingOutput output_;
+};
+
+std::string attr(const TiXmlElement* e, const char* name) {
+  const char* v = e->Attribute(name);
+  return v ? v : "";
+}
+
+/// Structural checks urdfdom does not make: unique names, one parent per link, one root, no
+/// cycles. Reports file, line and element.
+void checkTreeStructure(const std::string& xml, const std::string& source) {
+  TiXmlDocument doc;
+  doc.Parse(xml.c_str());
+  if (doc.Error()) {
+    std::ostringstream os;
+    os << "malformed XML at line " << doc.ErrorRow() << ", column " << doc.ErrorCol() << ": "
+       << doc.ErrorDesc();
+    fail(source, os.str());
+  }
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  if (!robot) fail(source, "no <robot> element");
+  std::set<std::string> links;
+  for (auto* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) {
+    const std::string name = attr(l, "name");
+    if (name.empty()) fail(source, "line " + std::to_string(l->Row()) + ": <link> without a name");
+    if (!links.insert(name).second) fail(source, "link '" + name + "' is defined twice");
+  }
+  std::map<std::string, std::string> parent_of;  // child link -> joint name
+  std::map<std::string, std::string> parent_link;
+  std::set<std::string> joints;
+  for (auto* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const std::string name = attr(j, "name");
+    if (!joints.insert(name).second) fail(source, "joint '" + name + "' is defined twice");
+    const auto* p = j->FirstChildElement("parent");
+    const auto* c = j->FirstChildElement("child");
+    if (!p || !c) fail(source, "joint '" + name + "': missing <parent> or <child>");
+    const std::string child = attr(c, "link"), parent = attr(p, "link");
+    if (!links.count(child)) fail(source, "joint '" + name + "' <child>: unknown link '" + child + "'");
+    if (!links.count(parent))
+      fail(source, "joint '" + name + "' <parent>: unknown link '" + parent + "'");
+    auto [it, fresh] = parent_of.emplace(child, name);
+    if (!fresh)
+      fail(source, "joint '" + name + "' closes a kinematic loop: link '" + child +
+                       "' is already the child of joint '" + it->second + "'");
+    parent_link[child] = parent;
+  }
+  std::vector<std::string> roots;
+  for (const auto& l : links)
+    if (!parent_of.count(l)) roots.push_back(l);
+  if (roots.size() != 1) {
+    std::string list;
+    for (const auto& r : roots) list += (list.empty() ? "" : ", ") + r;
+    fail(source, roots.empty() ? "the joints form a kinematic loop (no root link)"
+                               : "expected one root link, found " + std::to_string(roots.size()) +
+                                     " (" + list + ")");
+  }
+  // With one root and one parent per link, a link unreachable from the root sits on a cycle.
+  for (const auto& l : links) {
+    std::string at = l;
+    for (std::size_t steps = 0; at != roots[0]; ++steps) {
+      if (steps > links.size())
+        fail(source, "link '" + l + "' lies on a kinematic loop (joint '" + parent_of[l] + "')");
+      at = parent_link[at];
+    }
+  }
+}
+
+bool finite(const SimTK::Vec3& v) { return std::isfinite(v[0] + v[1] + v[2]); }
+
+SimTK::Transform toTransform(const urdf::Pose& pose, const std::string& source,
+                             const std::string& where) {
+  const SimTK::Vec3 p(pose.position.x, pose.position.y, pose.position.z);
+  const auto& r = pose.rotation;
+  if (!finite(p) || !std::isfinite(r.w + r.x + r.y + r.z))
+    fail(source, where + " <origin>: xyz or rpy is not a finite number");
+  // urdfdom builds the quaternion from rpy with the URDF convention R = Rz(y) Ry(p) Rx(r);
+  // Simbody's Quaternion takes w first. (Simbody's BodyRotationSequence reading of rpy is wrong.)
+  return SimTK::Transform(SimTK::Rotation(SimTK::Quaternion(r.w, r.x, r.y, r.z)), p);
+}
+
+Shape toShape(const urdf::GeometrySharedPtr& g, const urdf::Pose& origin, const std::string& name,
+              const std::string& source, const std::string& where) {
+  Shape s;
+  s.name = name;
+  s.X_LS = toTransform(origin, source, where);
+  if (!g) fail(source, where + ": missing <geometry>");
+  switch (g->type) {
+    case urdf::Geometry::BOX: {
+      const auto& b = static_cast<const urdf::Box&>(*g).dim;
+      s.kind = ShapeKind::Box;
+      s.size = SimTK::Vec3(b.x, b.y, b.z);
+      break;
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& c = static_cast<const urdf::Cylinder&>(*g);
+      s.kind = ShapeKind::Cylinder;
+      s.size = SimTK::Vec3(c.radius, c.length, 0);
+      break;
+    }
+    case urdf::Geometry::SPHERE:
+      s.kind = ShapeKind::Sphere;
+      s.size = SimTK::Vec3(static_cast<const urdf::Sphere&>(*g).radius, 0, 0);
+      break;
+    default:
+      fail(source, where + ": only box, cylinder and sphere geometry are supported");
+  }
+  if (!finite(s.size) || s.size[0] <= 0) fail(source, where + ": non-positive or non-finite size");
+  return s;
+}
+
+LinkInertial toInertial(const urdf::Inertial& in, const std::string& source,
+                        const std::string& link) {
+  const std::string where = "link '" + link + "' <inertial>";
+  LinkInertial out;
+  out.mass = in.mass;
+  if (!std::isfinite(in.mass) || in.mass < 0)
+    fail(source, where + ": mass " + std::to_string(in.mass) + " is negative or not finite");
+  const SimTK::Transform X_LI = toTransform(in.origin, source, where);
+  SimTK::Mat33 I_I(in.ixx, in.ixy, in.ixz,  //
+                   in.ixy, in.iyy, in.iyz,  //
+                   in.ixz, in.iyz, in.izz);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (!std::isfinite(I_I(i, j))) fail(source, where + ": inertia is not finite");
+  // Re-express the central inertia from the inertial frame's axes into the link's.
+  out.I_C_L = X_LI.R() * I_I * ~X_LI.R();
+  out.p_LC = X_LI.p();
+  // Physical: principal moments non-negative and obeying the triangle inequality.
+  Eigen::Matrix3d I;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) I(i, j) = 0.5 * (out.I_C_L(i, j) + out.I_C_L(j, i));
+  const Eigen::Vector3d p = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
+  const double tol = 1e-12 + 1e-9 * p.sum();
+  for (int i = 0; i < 3; ++i) {
+    if (p[i] < -tol) fail(source, where + ": inertia has a negative principal moment");
+    if (p[i] > p[(i + 1) % 3] + p[(i + 2) % 3] + tol)
+      fail(source, where + ": principal moments violate the triangle inequality");
+  }
+  return out;
+}
+
+JointKind toKind(int type, const std::string& source, const std::string& joint) {
+  switch (type) {
+    case urdf::Joint::REVOLUTE: return JointKind::Revolute;
+    case urdf::Joint::CONTINUOUS: return JointKind::Continuous;
+    case urdf::Joint::PRISMATIC: return JointKind::Prismatic;
+    case urdf::Joint::FIXED: return JointKind::Fixed;
+    default:
+      fail(source, "joint '" + joint + "': type floating/planar is not supported");
+  }
+}
+
+UrdfJoint toJoint(const urdf::Joint& j, const std::string& source) {
+  UrdfJoint out;
+  out.name = j.name;
+  out.kind = toKind(j.type, source, j.name);
+  out.parent = j.parent_link_name;
+  out.child = j.child_link_name;
+  const std::string where = "joint '" + j.name + "'";
+  out.X_PJ = toTransform(j.parent_to_joint_origin_transform, source, where);
+  if (out.kind == JointKind::Fixed) return out;
+  const SimTK::Vec3 a(j.axis.x, j.axis.y, j.axis.z);
+  if (!finite(a) || a.norm() < 1e-9) fail(source, where + " <axis>: zero or non-finite axis");
+  out.axis_J = SimTK::UnitVec3(a);
+  if (j.limits) {
+    const auto& l = *j.limits;
+    if (!std::isfinite(l.lower + l.upper + l.velocity + l.effort))
+      fail(source, where + " <limit>: a value is not finite");
+    if (out.kind != JointKind::Continuous) {
+      if (l.lower > l.upper) fail(source, where + " <limit>: lower exceeds upper");
+      out.lower = l.lower;
+      out.upper = l.upper;
+    }
+    if (l.velocity > 0) out.velocity = l.velocity;
+    if (l.effort > 0) out.effort = l.effort;
+  } else if (out.kind != JointKind::Continuous) {
+    fail(source, where + ": <limit> is required for revolute and prismatic joints");
+  }
+  if (j.dynamics) {
+    out.damping = j.dynamics->damping;
+    out.friction = j.dynamics->friction;
+  }
+  return out;
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+UrdfModel UrdfModel::loadFile(const std::string& path) {
+  return loadString(readFile(path), path);
+}
+
+UrdfModel UrdfModel::loadString(const std::string& xml, const std::string& source) {
+  checkTreeStructure(xml, source);
+  urdf::ModelInterfaceSharedPtr parsed;
+  {
+    ScopedCapture capture;
+    parsed = urdf::parseURDF(xml);
+    if (!parsed) {
+      std::string why = capture.firstError().empty() ? "urdfdom could not parse the model"
+                                                     : capture.firstError();
+      for (auto& c : why)
+        if (c == '\n') c = ' ';
+      fail(source, why);
+    }
+  }
+  UrdfModel m;
+  m.name_ = parsed->getName();
+  m.source_ = source;
+  m.root_ = parsed->getRoot()->name;
+  // Keep file order (urdfdom stores maps): walk the XML order via names.
+  TiXmlDocument doc;
+  doc.Parse(xml.c_str());
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  for (auto* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) {
+    const auto& l = *parsed->links_.at(attr(e, "name"));
+    UrdfLink link;
+    link.name = l.name;
+    if (l.inertial) {
+      link.has_inertial = true;
+      link.inertial = toInertial(*l.inertial, source, l.name);
+    }
+    for (std::size_t i = 0; i < l.visual_array.size(); ++i) {
+      const auto& v = *l.visual_array[i];
+      Shape s = toShape(v.geometry, v.origin, v.name, source,
+                        "link '" + l.name + "' <visual> " + std::to_string(i));
+      if (v.material) {
+        const auto& c = v.material->color;
+        s.rgba = SimTK::Vec4(c.r, c.g, c.b, c.a);
+      }
+      link.visuals.push_back(s);
+    }
+    for (std::size_t i = 0; i < l.collision_array.size(); ++i) {
+      const auto& c = *l.collision_array[i];
+      link.collisions.push_back(toShape(c.geometry, c.origin, c.name, source,
+                                        "link '" + l.name + "' <collision> " + std::to_string(i)));
+    }
+    m.link_index_[link.name] = m.links_.size();
+    m.links_.push_back(std::move(link));
+  }
+  for (auto* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint"))
+    m.joints_.push_back(toJoint(*parsed->joints_.at(attr(e, "name")), source));
+  return m;
+}
+
+std::vector<const UrdfJoint*> UrdfModel::childJoints(const std::string& link) const {
+  std::vector<const UrdfJoint*> out;
+  for (const auto& j : joints_)
+    if (j.parent == link) out.push_back(&j);
+  return out;
+}
+
+double UrdfModel::totalMass() const {
+  double m = 0;
+  for (const auto& l : links_) m += l.inertial.mass;
+  return m;
+}
+
+}  // namespace duet::robot

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs duet's build and test dependencies from Debian 12's packages. Idempotent:
+# packages already present are skipped, so a second run does nothing.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config git
+  libsimbody-dev        # multibody dynamics and contact (3.7)
+  libeigen3-dev         # controller, preview-control and IK linear algebra
+  liburdfdom-dev        # URDF parsing
+  libosmesa6-dev        # offscreen OpenGL rendering
+  libcli11-dev          # command-line parsing
+  libyaml-cpp-dev       # configuration files
+  nlohmann-json3-dev    # JSON output
+  libgtest-dev          # unit tests
+  libbenchmark-dev      # micro-benchmarks
+  libmujoco-dev         # independent engine, tests only
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+sudo_cmd=()
+[ "$(id -u)" -ne 0 ] && sudo_cmd=(sudo)
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,33 @@
+find_package(GTest REQUIRED)
+find_package(mujoco REQUIRED)  # independent engine, tests only
+include(GoogleTest)
+
+set(DUET_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+function(duet_test name)
+  add_executable(${name} ${name}.cpp ${ARGN})
+  target_link_libraries(${name} PRIVATE duet_experiments GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    DUET_TEST_DATA="${DUET_TEST_DATA}" DUET_CLI="$<TARGET_FILE:duet>")
+  duet_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+duet_test(test_model_facts)
+duet_test(test_builder_vs_mujoco)
+target_link_libraries(test_builder_vs_mujoco PRIVATE mujoco::mujoco)
+duet_test(test_kinematics)
+duet_test(test_sensors)
+duet_test(test_standing)
+duet_test(test_bad_input)
+add_dependencies(test_bad_input duet)
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/helper_tests.cmake OPTIONAL)
+
+# A downstream project finds the installed package and links against it.
+add_test(NAME install_and_consume
+  COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_check
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_install.cmake)
+set_tests_properties(install_and_consume PROPERTIES TIMEOUT 600)
