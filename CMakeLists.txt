@@ -34,6 +34,10 @@ add_library(duet::common ALIAS duet_common)
 target_include_directories(duet_common INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/common/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# Debian builds Simbody without NDEBUG, and SimTK::CacheEntryInfo's layout depends on it
+# (StateImpl.h): every translation unit that includes Simbody must leave NDEBUG undefined,
+# or inline State code corrupts memory.
+target_compile_options(duet_common INTERFACE -UNDEBUG)
 
 add_subdirectory(robot)
 add_subdirectory(human)

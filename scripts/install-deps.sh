@@ -15,6 +15,8 @@ packages=(
   libgtest-dev          # unit tests
   libbenchmark-dev      # micro-benchmarks
   libmujoco-dev         # independent engine, tests only
+  libqhull-dev          # headers that libmujoco-dev's CMake target names
+  libtinyxml-dev libconsole-bridge-dev  # urdfdom's XML parser and logger, linked directly
 )
 
 missing=()

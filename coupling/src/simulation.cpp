@@ -1,5 +1,7 @@
 #include "duet/coupling/simulation.h"
 
+#include <cmath>
+
 #include "duet/constants.h"
 #include "duet/input_error.h"
 
@@ -73,7 +75,14 @@ void CoSimulation::integrate(const SimTK::Vector& udot) {
   matter_.multiplyByN(state_, false, u, qdot_);
   state_.updQ() += h * qdot_;
   state_.updTime() += h;
-  matter_.normalizeQuaternions(state_);
+  if (!params_.weld_base) {  // the Free base's q starts with its quaternion (w, x, y, z)
+    SimTK::Vector& q = state_.updQ();
+    const int i0 = matter_.getMobilizedBody(robot_->built().root).getFirstQIndex(state_);
+    double norm = 0;
+    for (int i = 0; i < 4; ++i) norm += q[i0 + i] * q[i0 + i];
+    norm = std::sqrt(norm);
+    for (int i = 0; i < 4; ++i) q[i0 + i] /= norm;
+  }
 }
 
 }  // namespace duet::coupling

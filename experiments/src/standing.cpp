@@ -71,6 +71,7 @@ StandingResult runStanding(std::shared_ptr<const robot::RobotModel> model,
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.duration_s = sim.time();
   r.real_time_factor = r.duration_s / r.wall_time_s;
+  sim.system().realize(sim.getState(), SimTK::Stage::Position);
   r.base_end_m = base.getBodyOriginLocation(sim.getState());
   r.base_drift_m = (r.base_end_m - r.base_start_m).norm();
   if (averaged > 0) {

@@ -3,7 +3,6 @@
 #include <GL/osmesa.h>
 
 #include <algorithm>
-#include <cstring>
 #include <stdexcept>
 #include <utility>
 

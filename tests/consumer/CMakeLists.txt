@@ -1,0 +1,7 @@
+cmake_minimum_required(VERSION 3.20)
+project(duet_consumer CXX)
+set(CMAKE_CXX_STANDARD 17)
+find_package(duet REQUIRED)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE duet::robot)
+target_compile_definitions(consumer PRIVATE DUET_MODEL_DIR="${duet_MODEL_DIR}")

@@ -1,0 +1,15 @@
+# Tests for the human and render foundations; include()d from tests/CMakeLists.txt after
+# find_package(GTest) and include(GoogleTest). CMAKE_CURRENT_LIST_DIR keeps the sources
+# found wherever this file is included from.
+
+add_executable(test_human_anthropometry ${CMAKE_CURRENT_LIST_DIR}/test_human_anthropometry.cpp)
+target_link_libraries(test_human_anthropometry PRIVATE duet_human GTest::gtest_main)
+duet_warnings(test_human_anthropometry)
+gtest_discover_tests(test_human_anthropometry)
+
+# The test calls GL itself, and duet_render keeps OSMesa private, so it links OSMesa too.
+add_executable(test_render_offscreen ${CMAKE_CURRENT_LIST_DIR}/test_render_offscreen.cpp)
+target_link_libraries(test_render_offscreen PRIVATE duet_render PkgConfig::OSMESA
+                                                    GTest::gtest_main)
+duet_warnings(test_render_offscreen)
+gtest_discover_tests(test_render_offscreen)
