@@ -134,7 +134,7 @@ ForceTorqueSensor Robot::makeForceTorque(const char* joint, const char* frame) c
   if (f.body != built_.joint(joint).body)
     throw InputError(model_->urdf().sourceName() + ": sensor frame '" + std::string(frame) +
                      "' is not rigidly attached to the child of joint '" + joint + "'");
-  return ForceTorqueSensor{f.body, f.X_BL};
+  return ForceTorqueSensor{f.body, f.X_BL, findSubtree(matter_, f.body)};
 }
 
 const SimTK::MobilizedBody& Robot::body(const std::string& link) const {
@@ -147,10 +147,20 @@ SimTK::Transform Robot::findLinkTransformInGround(const SimTK::State& s,
   return matter_.getMobilizedBody(f.body).getBodyTransform(s) * f.X_BL;
 }
 
+const std::vector<Robot::Slot>& Robot::jointSlots(const SimTK::State& s) const {
+  if (joint_slots_.empty())  // fixed once the Model stage is realized
+    for (auto b : joint_bodies_) {
+      const auto& mobod = matter_.getMobilizedBody(b);
+      joint_slots_.push_back(Slot{mobod.getFirstQIndex(s), mobod.getFirstUIndex(s)});
+    }
+  return joint_slots_;
+}
+
 std::vector<double> Robot::getJointPositions(const SimTK::State& s) const {
   std::vector<double> q;
   q.reserve(joint_bodies_.size());
-  for (auto b : joint_bodies_) q.push_back(matter_.getMobilizedBody(b).getOneQ(s, 0));
+  const SimTK::Vector& all = s.getQ();
+  for (const Slot& slot : jointSlots(s)) q.push_back(all[slot.q]);
   return q;
 }
 
@@ -181,14 +191,14 @@ RobotSensors Robot::readSensors(const SimTK::State& s) const {
   r.t = s.getTime();
   r.q = getJointPositions(s);
   r.qdot.reserve(joint_bodies_.size());
-  for (auto b : joint_bodies_) r.qdot.push_back(matter_.getMobilizedBody(b).getOneU(s, 0));
+  const SimTK::Vector& u = s.getU();
+  for (const Slot& slot : jointSlots(s)) r.qdot.push_back(u[slot.u]);
   const SimTK::Vec3 g_G(0, 0, -kGravity);
   r.imu = readImu(matter_, s, imu_, g_G);
-  SimTK::Vector_<SimTK::SpatialVec> reactions;
-  matter_.calcMobilizerReactionForces(s, reactions);
+  const auto& applied = matter_.getMultibodySystem().getRigidBodyForces(s, SimTK::Stage::Dynamics);
   for (int side = 0; side < 2; ++side) {
-    r.ankle[side] = readForceTorque(matter_, s, ankle_[side], reactions, g_G);
-    r.wrist[side] = readForceTorque(matter_, s, wrist_[side], reactions, g_G);
+    r.ankle[side] = readForceTorque(matter_, s, ankle_[side], applied, g_G);
+    r.wrist[side] = readForceTorque(matter_, s, wrist_[side], applied, g_G);
   }
   return r;
 }
@@ -198,8 +208,7 @@ std::vector<double> Robot::calcServoTorques(const SimTK::State& s) const {
   matter_.findMotionForces(s, tau_u);
   std::vector<double> tau;
   tau.reserve(joint_bodies_.size());
-  for (auto b : joint_bodies_)
-    tau.push_back(tau_u[matter_.getMobilizedBody(b).getFirstUIndex(s)]);
+  for (const Slot& slot : jointSlots(s)) tau.push_back(tau_u[slot.u]);
   return tau;
 }
 

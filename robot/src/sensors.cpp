@@ -18,29 +18,43 @@ SpatialVec reexpress(const SimTK::Rotation& R_SG, const SpatialVec& w) {
 
 }  // namespace
 
+std::vector<SimTK::MobilizedBodyIndex> findSubtree(const SimTK::SimbodyMatterSubsystem& matter,
+                                                   SimTK::MobilizedBodyIndex distal) {
+  std::vector<SimTK::MobilizedBodyIndex> out;
+  for (SimTK::MobilizedBodyIndex b(0); b < matter.getNumBodies(); ++b)
+    for (SimTK::MobilizedBodyIndex a = b; a.isValid() && a != 0;
+         a = matter.getMobilizedBody(a).getParentMobilizedBody().getMobilizedBodyIndex())
+      if (a == distal) {
+        out.push_back(b);
+        break;
+      }
+  return out;
+}
+
 ForceTorqueReading readForceTorque(const SimTK::SimbodyMatterSubsystem& matter,
                                    const SimTK::State& s, const ForceTorqueSensor& sensor,
-                                   const SimTK::Vector_<SpatialVec>& reactions, const Vec3& g_G) {
-  const SimTK::MobilizedBody& body = matter.getMobilizedBody(sensor.distal);
-  const SimTK::Transform& X_GB = body.getBodyTransform(s);
-  const SimTK::Transform X_GS = X_GB * sensor.X_BS;
-  const Vec3 p_GM = X_GB * body.getOutboardFrame(s).p();
-  // Reaction of the parent on the distal body at M; the distal part exerts its negative.
-  const SpatialVec raw_G = -shiftWrench(reactions[sensor.distal], p_GM, X_GS.p());
-
-  // Newton-Euler of the distal body: external = momentum rate - weight + raw.
-  const SimTK::MassProperties& mp = body.getBodyMassProperties(s);
-  const double m = mp.getMass();
-  const Vec3 p_GC = X_GB * mp.getMassCenter();
-  const Vec3 a_GC = body.findStationAccelerationInGround(s, mp.getMassCenter());
-  const Vec3 w = body.getBodyAngularVelocity(s);
-  const Vec3 alpha = body.getBodyAngularAcceleration(s);
-  const SimTK::Inertia I_C_G = mp.calcCentralInertia().reexpress(~X_GB.R());
-  const SpatialVec momentum_rate_C(I_C_G * alpha + w % (I_C_G * w), m * a_GC);
-  const SpatialVec weight_C(Vec3(0), m * g_G);
-  const SpatialVec external_G =
-      shiftWrench(momentum_rate_C - weight_C, p_GC, X_GS.p()) + raw_G;
-
+                                   const SimTK::Vector_<SpatialVec>& applied, const Vec3& g_G) {
+  const SimTK::Transform X_GS =
+      matter.getMobilizedBody(sensor.distal).getBodyTransform(s) * sensor.X_BS;
+  const Vec3 p_GS = X_GS.p();
+  SpatialVec momentum_rate(Vec3(0), Vec3(0)), applied_S(Vec3(0), Vec3(0)), weight(Vec3(0), Vec3(0));
+  for (SimTK::MobilizedBodyIndex b : sensor.subtree) {
+    const SimTK::MobilizedBody& body = matter.getMobilizedBody(b);
+    const SimTK::Transform& X_GB = body.getBodyTransform(s);
+    const SimTK::MassProperties& mp = body.getBodyMassProperties(s);
+    const double m = mp.getMass();
+    const Vec3 p_GC = X_GB * mp.getMassCenter();
+    const Vec3 w = body.getBodyAngularVelocity(s);
+    const SimTK::Inertia I_C_G = mp.calcCentralInertia().reexpress(~X_GB.R());
+    const SpatialVec rate_C(I_C_G * body.getBodyAngularAcceleration(s) + w % (I_C_G * w),
+                            m * body.findStationAccelerationInGround(s, mp.getMassCenter()));
+    momentum_rate += shiftWrench(rate_C, p_GC, p_GS);
+    applied_S += shiftWrench(applied[b], X_GB.p(), p_GS);  // body forces act at the body origin
+    weight += shiftWrench(SpatialVec(Vec3(0), m * g_G), p_GC, p_GS);
+  }
+  // The parent pushes the subtree with (momentum rate - applied); the subtree pushes back.
+  const SpatialVec raw_G = applied_S - momentum_rate;
+  const SpatialVec external_G = applied_S - weight;
   const SimTK::Rotation R_SG = ~X_GS.R();
   return ForceTorqueReading{reexpress(R_SG, external_G), reexpress(R_SG, raw_G)};
 }

@@ -100,12 +100,17 @@ class Robot {
     std::vector<double> q, qdot;
   };
   ForceTorqueSensor makeForceTorque(const char* joint, const char* frame) const;
+  struct Slot {
+    int q, u;  ///< the joint's entries in the state's q and u
+  };
+  const std::vector<Slot>& jointSlots(const SimTK::State& s) const;
 
   std::shared_ptr<const RobotModel> model_;
   const SimTK::SimbodyMatterSubsystem& matter_;
   BuiltMultibody built_;
   std::shared_ptr<Commands> commands_;
   std::vector<SimTK::MobilizedBodyIndex> joint_bodies_;  ///< encoder order
+  mutable std::vector<Slot> joint_slots_;                 ///< filled on first use
   ImuSensor imu_;
   std::array<ForceTorqueSensor, 2> ankle_, wrist_;
 };

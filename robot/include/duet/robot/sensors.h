@@ -10,8 +10,9 @@ namespace duet::robot {
 
 /// A 6-axis force/torque sensor cutting the tree at one mobilizer.
 struct ForceTorqueSensor {
-  SimTK::MobilizedBodyIndex distal;  ///< the body beyond the sensor
+  SimTK::MobilizedBodyIndex distal;  ///< the body just beyond the sensor
   SimTK::Transform X_BS;             ///< sensor frame S on the distal body
+  std::vector<SimTK::MobilizedBodyIndex> subtree;  ///< distal and every body outboard of it
 };
 
 /// What a F/T sensor reports, both about the sensor origin and in the sensor frame S.
@@ -44,11 +45,17 @@ struct RobotSensors {
   ForceTorqueReading wrist[2];    ///< in the wrist F/T frames
 };
 
-/// Reads one F/T sensor. `reactions` holds matter.calcMobilizerReactionForces() output.
-/// Requires the Acceleration stage. `g_G` is the gravity vector in Ground.
+/// Lists `distal` and all bodies outboard of it (the part a sensor at its mobilizer carries).
+std::vector<SimTK::MobilizedBodyIndex> findSubtree(const SimTK::SimbodyMatterSubsystem& matter,
+                                                   SimTK::MobilizedBodyIndex distal);
+
+/// Reads one F/T sensor by Newton-Euler over the distal subtree: what crosses the cut is the
+/// subtree's momentum rate less the forces applied to it. `applied` holds the system's applied
+/// body forces (MultibodySystem::getRigidBodyForces at Dynamics, gravity included); `g_G` is
+/// gravity in Ground. Requires the Acceleration stage.
 ForceTorqueReading readForceTorque(const SimTK::SimbodyMatterSubsystem& matter,
                                    const SimTK::State& s, const ForceTorqueSensor& sensor,
-                                   const SimTK::Vector_<SimTK::SpatialVec>& reactions,
+                                   const SimTK::Vector_<SimTK::SpatialVec>& applied,
                                    const SimTK::Vec3& g_G);
 
 /// Reads the IMU (Acceleration stage).
