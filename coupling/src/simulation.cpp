@@ -1,11 +1,32 @@
 #include "duet/coupling/simulation.h"
 
 #include <cmath>
+#include <map>
 
 #include "duet/constants.h"
 #include "duet/input_error.h"
 
 namespace duet::coupling {
+
+/// Constant forces in Ground at points fixed on bodies (pushes, pulls, disturbances).
+class CoSimulation::ExternalForces : public SimTK::Force::Custom::Implementation {
+ public:
+  explicit ExternalForces(const SimTK::SimbodyMatterSubsystem& matter) : matter_(matter) {}
+  struct Push {
+    SimTK::MobilizedBodyIndex body;
+    SimTK::Vec3 p_B, f_G;
+  };
+  std::map<std::string, Push> pushes;  ///< by link name
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                 SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const override {
+    for (const auto& [link, push] : pushes)
+      matter_.getMobilizedBody(push.body).applyForceToBodyPoint(s, push.p_B, push.f_G, bodyForces);
+  }
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+
+ private:
+  const SimTK::SimbodyMatterSubsystem& matter_;
+};
 
 CoSimulation::CoSimulation(std::shared_ptr<const robot::RobotModel> model, SimulationParams p)
     : params_(p), matter_(system_), forces_(system_) {
@@ -13,9 +34,11 @@ CoSimulation::CoSimulation(std::shared_ptr<const robot::RobotModel> model, Simul
     throw InputError("simulation: control period must be > 0 and substeps >= 1");
   matter_.setShowDefaultGeometry(false);
   SimTK::Force::Gravity(forces_, matter_, -SimTK::ZAxis, kGravity);
-  robot_ = std::make_unique<robot::Robot>(model, matter_, p.weld_base);
+  robot_ = std::make_unique<robot::Robot>(model, matter_, p.weld_base, p.X_GB_welded);
   ground_ = new GroundContact(matter_, p.ground);
   SimTK::Force::Custom(forces_, ground_);
+  external_ = new ExternalForces(matter_);
+  SimTK::Force::Custom(forces_, external_);
   for (const auto& c : robot_->built().collisions) {
     if (c.shape.name != "sole_contact" || c.shape.kind != robot::ShapeKind::Box) continue;
     const int box = ground_->addBox(c.body, c.X_BS, c.shape.size);
@@ -32,6 +55,18 @@ CoSimulation::CoSimulation(std::shared_ptr<const robot::RobotModel> model, Simul
 
 void CoSimulation::setCommands(const std::vector<double>& q_c, const std::vector<double>& qdot_c) {
   robot_->setCommands(state_, q_c, qdot_c);
+}
+
+void CoSimulation::setExternalForce(const std::string& link, const SimTK::Vec3& p_L,
+                                    const SimTK::Vec3& f_G) {
+  const robot::LinkFrame& f = robot_->built().link(link);
+  external_->pushes[link] = ExternalForces::Push{f.body, f.X_BL * p_L, f_G};
+  state_.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
+}
+
+void CoSimulation::clearExternalForces() {
+  external_->pushes.clear();
+  state_.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
 }
 
 void CoSimulation::placeStanding(const std::vector<double>& q, double x, double y) {

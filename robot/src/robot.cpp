@@ -195,7 +195,8 @@ RobotSensors Robot::readSensors(const SimTK::State& s) const {
   for (const Slot& slot : jointSlots(s)) r.qdot.push_back(u[slot.u]);
   const SimTK::Vec3 g_G(0, 0, -kGravity);
   r.imu = readImu(matter_, s, imu_, g_G);
-  const auto& applied = matter_.getMultibodySystem().getRigidBodyForces(s, SimTK::Stage::Dynamics);
+  const auto& applied = SimTK::MultibodySystem::downcast(matter_.getSystem())
+                            .getRigidBodyForces(s, SimTK::Stage::Dynamics);
   for (int side = 0; side < 2; ++side) {
     r.ankle[side] = readForceTorque(matter_, s, ankle_[side], applied, g_G);
     r.wrist[side] = readForceTorque(matter_, s, wrist_[side], applied, g_G);

@@ -20,6 +20,7 @@ struct SimulationParams {
   robot::ServoParams servo;
   GroundContactParams ground;
   bool weld_base = false;           ///< base welded to Ground (tests, fixed-base use)
+  SimTK::Transform X_GB_welded;     ///< the welded base's pose in Ground
 };
 
 class CoSimulation {
@@ -51,6 +52,11 @@ class CoSimulation {
   /// delay, as in a sampled servo loop).
   using Controller = std::function<void(const robot::RobotSensors&)>;
   void advance(const Controller& controller = {});
+  /// Sets (replaces) a constant external force, N in Ground, at point p_L (m, in the frame
+  /// of URDF link `link`) on the robot: pushes, pulls, disturbances. @throws InputError for an
+  /// unknown link.
+  void setExternalForce(const std::string& link, const SimTK::Vec3& p_L, const SimTK::Vec3& f_G);
+  void clearExternalForces();
   /// Joint commands for the robot (see robot::Robot::setCommands).
   void setCommands(const std::vector<double>& q_c, const std::vector<double>& qdot_c = {});
 
@@ -63,6 +69,8 @@ class CoSimulation {
   SimTK::GeneralForceSubsystem forces_;
   std::unique_ptr<robot::Robot> robot_;
   GroundContact* ground_ = nullptr;  ///< owned by its Force::Custom
+  class ExternalForces;
+  ExternalForces* external_ = nullptr;  ///< owned by its Force::Custom
   int sole_box_[2] = {-1, -1};
   SimTK::State state_;
   SimTK::Vector qdot_;  ///< scratch
