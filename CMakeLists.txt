@@ -31,6 +31,7 @@ endfunction()
 # Header-only facts every module shares (the input-error type).
 add_library(duet_common INTERFACE)
 add_library(duet::common ALIAS duet_common)
+set_target_properties(duet_common PROPERTIES EXPORT_NAME common)
 target_include_directories(duet_common INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/common/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -7,3 +7,4 @@ target_include_directories(duet_coupling PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(duet_coupling PUBLIC duet_robot duet_human)
 duet_warnings(duet_coupling)
+set_target_properties(duet_coupling PROPERTIES EXPORT_NAME coupling)

@@ -7,3 +7,4 @@ target_include_directories(duet_experiments PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(duet_experiments PUBLIC duet_coupling)
 duet_warnings(duet_experiments)
+set_target_properties(duet_experiments PROPERTIES EXPORT_NAME experiments)

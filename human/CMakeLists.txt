@@ -14,3 +14,4 @@ target_compile_definitions(duet_human PRIVATE
 duet_warnings(duet_human)
 
 install(FILES data/anthropometry_deleva1996.csv DESTINATION ${CMAKE_INSTALL_DATADIR}/duet/data)
+set_target_properties(duet_human PROPERTIES EXPORT_NAME human)

@@ -9,3 +9,4 @@ target_link_libraries(duet_render PUBLIC duet_common)
 # Debian's libOSMesa exports the GL API itself (glClear, glReadPixels, ...): no -lGL needed.
 target_link_libraries(duet_render PRIVATE PkgConfig::OSMESA)
 duet_warnings(duet_render)
+set_target_properties(duet_render PROPERTIES EXPORT_NAME render)

@@ -14,3 +14,4 @@ target_compile_definitions(duet_robot PRIVATE
   DUET_SOURCE_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models"
   DUET_INSTALL_MODEL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/duet/models")
 duet_warnings(duet_robot)
+set_target_properties(duet_robot PROPERTIES EXPORT_NAME robot)

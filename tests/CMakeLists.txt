@@ -20,6 +20,7 @@ duet_test(test_kinematics)
 duet_test(test_sensors)
 duet_test(test_standing)
 duet_test(test_bad_input)
+target_link_libraries(test_bad_input PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_bad_input duet)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/helper_tests.cmake OPTIONAL)

@@ -1,6 +1,8 @@
 // duet's REEM-C against the numbers of shared/reference/reemc_facts.md (§1, §4, §5, §8).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "duet/robot/robot.h"
 
 namespace {
@@ -86,7 +88,7 @@ TEST(ModelFacts, ZeroPoseFramePositions) {
     EXPECT_LT((z.origin(link) - p).norm(), 1e-3) << link << " at " << z.origin(link);
   // Sole frames keep the base axes at the zero pose (facts §5).
   const SimTK::Rotation R = z.robot.findLinkTransformInGround(z.state, "left_sole_link").R();
-  EXPECT_LT((R.asMat33() - SimTK::Mat33(1)).norm(), 1e-9);
+  EXPECT_LT(std::abs(R.convertRotationToAngleAxis()[0]), 1e-9);  // no rotation
 }
 
 TEST(ModelFacts, ModelSummaryMatchesTheAssembly) {

@@ -96,6 +96,8 @@ TEST(ForceTorque, NewtonEulerAgreesWithSimbodyReactionsWhileMoving) {
   for (int k = 0; k < 400; ++k) {
     q[elbow] = 0.8 + 0.6 * std::sin(2 * SimTK::Pi * 2.0 * k * 1e-3);
     sim.advance([&](const duet::robot::RobotSensors& s) {
+      // Simbody's own path: realize Acceleration, then its mobilizer reactions.
+      sim.system().realize(sim.getState(), SimTK::Stage::Acceleration);
       SimTK::Vector_<SpatialVec> reactions;
       sim.matter().calcMobilizerReactionForces(sim.getState(), reactions);
       for (int side = 0; side < 2; ++side)

@@ -23,7 +23,10 @@ int GroundContact::addBox(SimTK::MobilizedBodyIndex body, const SimTK::Transform
 Vec3 GroundContact::cornerForce(const SimTK::State& s, const SimTK::MobilizedBody& body,
                                 const Corner& c, Vec2* anchor_out) const {
   const Vec3 p = body.findStationLocationInGround(s, c.p_B);
-  if (p[2] >= 0) return Vec3(0);
+  if (p[2] >= 0) {
+    if (anchor_out) c.touching_next = false;
+    return Vec3(0);
+  }
   const Vec3 v = body.findStationVelocityInGround(s, c.p_B);
   const double depth = -p[2];
   const double fn = std::max(0.0, params_.normal_stiffness_N_per_m * depth -
@@ -39,7 +42,10 @@ Vec3 GroundContact::cornerForce(const SimTK::State& s, const SimTK::MobilizedBod
     ft = norm > 0 ? ft * (limit / norm) : Vec2(0);
     new_anchor = p_t + ft / kt;
   }
-  if (anchor_out) *anchor_out = new_anchor;
+  if (anchor_out) {
+    *anchor_out = new_anchor;
+    c.touching_next = true;
+  }
   return Vec3(ft[0], ft[1], fn);
 }
 
@@ -48,7 +54,7 @@ void GroundContact::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::Spati
   for (const Box& b : boxes_) {
     const SimTK::MobilizedBody& body = matter_.getMobilizedBody(b.body);
     for (const Corner& c : b.corners) {
-      const Vec3 f = cornerForce(s, body, c, nullptr);
+      const Vec3 f = cornerForce(s, body, c, &c.anchor_next);
       if (f != Vec3(0)) body.applyForceToBodyPoint(s, c.p_B, f, bodyForces);
     }
   }
@@ -76,16 +82,11 @@ int GroundContact::findCornersInContact(const SimTK::State& s, int i) const {
 }
 
 void GroundContact::commitStep(const SimTK::State& s) {
-  for (Box& b : boxes_) {
-    const SimTK::MobilizedBody& body = matter_.getMobilizedBody(b.body);
+  for (Box& b : boxes_)
     for (Corner& c : b.corners) {
-      Vec2 anchor;
-      const bool touching = body.findStationLocationInGround(s, c.p_B)[2] < 0;
-      if (touching) cornerForce(s, body, c, &anchor);
-      c.anchored = touching;
-      if (touching) c.anchor = anchor;
+      c.anchored = c.touching_next;
+      if (c.anchored) c.anchor = c.anchor_next;
     }
-  }
 }
 
 }  // namespace duet::coupling

@@ -87,18 +87,22 @@ void CoSimulation::placeStanding(const std::vector<double>& q, double x, double 
   system_.realize(state_, SimTK::Stage::Position);
 }
 
+void CoSimulation::evaluate() {
+  // Dynamics stage (kinematics, forces, prescribed servo accelerations), then one articulated-
+  // body solve; cheaper than realizing the Acceleration stage, which Simbody runs through its
+  // general constrained solver.
+  system_.realize(state_, SimTK::Stage::Dynamics);
+  matter_.calcAccelerationIgnoringConstraints(
+      state_, system_.getMobilityForces(state_, SimTK::Stage::Dynamics),
+      system_.getRigidBodyForces(state_, SimTK::Stage::Dynamics), udot_, A_GB_);
+}
+
 void CoSimulation::advance(const Controller& controller) {
   for (int k = 0; k < params_.substeps; ++k) {
-    system_.realize(state_, SimTK::Stage::Acceleration);
-    if (k == 0 && controller) {
-      const SimTK::Vector udot = state_.getUDot();  // computed with the previous commands
-      controller(robot_->readSensors(state_));
-      ground_->commitStep(state_);
-      integrate(udot);
-    } else {
-      ground_->commitStep(state_);
-      integrate(state_.getUDot());
-    }
+    evaluate();
+    if (k == 0 && controller) controller(robot_->readSensors(state_, A_GB_));
+    ground_->commitStep(state_);
+    integrate(udot_);
   }
 }
 

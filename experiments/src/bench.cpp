@@ -22,13 +22,19 @@ BenchResult runBench(std::shared_ptr<const robot::RobotModel> model, double dura
   SimTK::State& s = sim.updState();
   const auto& system = sim.system();
   const int n = 2000;
+  SimTK::Vector udot;
+  SimTK::Vector_<SimTK::SpatialVec> A_GB;
+  const auto& matter = sim.matter();
   b.forward_dynamics_us = timeMicroseconds(n, [&] {
-    s.updQ()[0] += 0;  // invalidates Position and above
-    system.realize(s, SimTK::Stage::Acceleration);
+    s.updQ()[0] += 0;  // invalidates Position and above, as an integration step does
+    system.realize(s, SimTK::Stage::Dynamics);
+    matter.calcAccelerationIgnoringConstraints(
+        s, system.getMobilityForces(s, SimTK::Stage::Dynamics),
+        system.getRigidBodyForces(s, SimTK::Stage::Dynamics), udot, A_GB);
   });
-  system.realize(s, SimTK::Stage::Acceleration);
   volatile double sink = 0;
-  b.sensor_read_us = timeMicroseconds(n, [&] { sink = sink + sim.robot().readSensors(s).q[0]; });
+  b.sensor_read_us =
+      timeMicroseconds(n, [&] { sink = sink + sim.robot().readSensors(s, A_GB).q[0]; });
 
   StandingParams p;
   p.duration_s = duration_s;

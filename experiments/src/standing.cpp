@@ -50,11 +50,14 @@ StandingResult runStanding(std::shared_ptr<const robot::RobotModel> model,
   long averaged = 0;
   const auto start = std::chrono::steady_clock::now();
   bool tail = false;
+  long tick = 0;
   const coupling::CoSimulation::Controller observe = [&](const robot::RobotSensors& sensors) {
       const auto& s = sim.getState();
-      const std::vector<double> tau = robot.calcServoTorques(s);
-      for (std::size_t i = 0; i < effort.size(); ++i)
-        r.max_servo_torque_ratio = std::max(r.max_servo_torque_ratio, std::abs(tau[i]) / effort[i]);
+      if (tick % 10 == 0) {  // effort monitor at 100 Hz: the inverse dynamics costs a solve
+        const std::vector<double> tau = robot.calcServoTorques(s, sim.getUDot());
+        for (std::size_t i = 0; i < effort.size(); ++i)
+          r.max_servo_torque_ratio = std::max(r.max_servo_torque_ratio, std::abs(tau[i]) / effort[i]);
+      }
       r.max_trunk_tilt_rad = std::max(r.max_trunk_tilt_rad, trunkTilt(base.getBodyRotation(s)));
       if (!tail) return;
       r.ankle_fz_sum_N += sensors.ankle[0].external_S[1][2] + sensors.ankle[1].external_S[1][2];
@@ -65,6 +68,7 @@ StandingResult runStanding(std::shared_ptr<const robot::RobotModel> model,
   };
   for (long k = 0; k < ticks; ++k) {
     tail = k >= last_second_from;
+    tick = k;
     sim.advance(params.read_sensors || tail ? observe : coupling::CoSimulation::Controller());
     if (progress && ticks >= 10 && k % (ticks / 10) == 0) progress(double(k) / ticks);
   }

@@ -84,10 +84,13 @@ class JointServo : public SimTK::Motion::Custom::Implementation {
     return SimTK::Motion::Acceleration;
   }
   void calcPrescribedAcceleration(const SimTK::State& s, int nu, SimTK::Real* udot) const override {
+    if (q_slot_ < 0) {  // slots are fixed once the Model stage is realized
+      q_slot_ = mobod_->getFirstQIndex(s);
+      u_slot_ = mobod_->getFirstUIndex(s);
+    }
     const double w = p_.bandwidth_rad_s;
-    const SimTK::MobilizedBody& mobod = *mobod_;
-    udot[0] = w * w * ((*q_c_)[index_] - mobod.getOneQ(s, 0)) +
-              2 * p_.damping_ratio * w * ((*qdot_c_)[index_] - mobod.getOneU(s, 0));
+    udot[0] = w * w * ((*q_c_)[index_] - s.getQ()[q_slot_]) +
+              2 * p_.damping_ratio * w * ((*qdot_c_)[index_] - s.getU()[u_slot_]);
   }
   void bind(const SimTK::MobilizedBody* mobod) { mobod_ = mobod; }
 
@@ -96,6 +99,7 @@ class JointServo : public SimTK::Motion::Custom::Implementation {
   int index_;
   ServoParams p_;
   const SimTK::MobilizedBody* mobod_ = nullptr;
+  mutable int q_slot_ = -1, u_slot_ = -1;
 };
 
 }  // namespace
@@ -186,7 +190,8 @@ void Robot::setCommands(SimTK::State& s, const std::vector<double>& q_c,
   s.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
 }
 
-RobotSensors Robot::readSensors(const SimTK::State& s) const {
+RobotSensors Robot::readSensors(const SimTK::State& s,
+                                const SimTK::Vector_<SimTK::SpatialVec>& A_GB) const {
   RobotSensors r;
   r.t = s.getTime();
   r.q = getJointPositions(s);
@@ -194,19 +199,25 @@ RobotSensors Robot::readSensors(const SimTK::State& s) const {
   const SimTK::Vector& u = s.getU();
   for (const Slot& slot : jointSlots(s)) r.qdot.push_back(u[slot.u]);
   const SimTK::Vec3 g_G(0, 0, -kGravity);
-  r.imu = readImu(matter_, s, imu_, g_G);
-  const auto& applied = SimTK::MultibodySystem::downcast(matter_.getSystem())
-                            .getRigidBodyForces(s, SimTK::Stage::Dynamics);
+  r.imu = readImu(matter_, s, imu_, A_GB, g_G);
+  const auto& applied = system().getRigidBodyForces(s, SimTK::Stage::Dynamics);
   for (int side = 0; side < 2; ++side) {
-    r.ankle[side] = readForceTorque(matter_, s, ankle_[side], applied, g_G);
-    r.wrist[side] = readForceTorque(matter_, s, wrist_[side], applied, g_G);
+    r.ankle[side] = readForceTorque(matter_, s, ankle_[side], applied, A_GB, g_G);
+    r.wrist[side] = readForceTorque(matter_, s, wrist_[side], applied, A_GB, g_G);
   }
   return r;
 }
 
-std::vector<double> Robot::calcServoTorques(const SimTK::State& s) const {
+const SimTK::MultibodySystem& Robot::system() const {
+  return SimTK::MultibodySystem::downcast(matter_.getSystem());
+}
+
+std::vector<double> Robot::calcServoTorques(const SimTK::State& s, const SimTK::Vector& udot) const {
+  // Residual of M udot + c - applied: the generalized force the servo must supply.
   SimTK::Vector tau_u;
-  matter_.findMotionForces(s, tau_u);
+  matter_.calcResidualForceIgnoringConstraints(s, system().getMobilityForces(s, SimTK::Stage::Dynamics),
+                                               system().getRigidBodyForces(s, SimTK::Stage::Dynamics),
+                                               udot, tau_u);
   std::vector<double> tau;
   tau.reserve(joint_bodies_.size());
   for (const Slot& slot : jointSlots(s)) tau.push_back(tau_u[slot.u]);

@@ -33,7 +33,8 @@ std::vector<SimTK::MobilizedBodyIndex> findSubtree(const SimTK::SimbodyMatterSub
 
 ForceTorqueReading readForceTorque(const SimTK::SimbodyMatterSubsystem& matter,
                                    const SimTK::State& s, const ForceTorqueSensor& sensor,
-                                   const SimTK::Vector_<SpatialVec>& applied, const Vec3& g_G) {
+                                   const SimTK::Vector_<SpatialVec>& applied,
+                                   const SimTK::Vector_<SpatialVec>& A_GB, const Vec3& g_G) {
   const SimTK::Transform X_GS =
       matter.getMobilizedBody(sensor.distal).getBodyTransform(s) * sensor.X_BS;
   const Vec3 p_GS = X_GS.p();
@@ -46,8 +47,8 @@ ForceTorqueReading readForceTorque(const SimTK::SimbodyMatterSubsystem& matter,
     const Vec3 p_GC = X_GB * mp.getMassCenter();
     const Vec3 w = body.getBodyAngularVelocity(s);
     const SimTK::Inertia I_C_G = mp.calcCentralInertia().reexpress(~X_GB.R());
-    const SpatialVec rate_C(I_C_G * body.getBodyAngularAcceleration(s) + w % (I_C_G * w),
-                            m * body.findStationAccelerationInGround(s, mp.getMassCenter()));
+    const SpatialVec rate_C(I_C_G * A_GB[b][0] + w % (I_C_G * w),
+                            m * calcStationAcceleration(body, s, A_GB[b], mp.getMassCenter()));
     momentum_rate += shiftWrench(rate_C, p_GC, p_GS);
     applied_S += shiftWrench(applied[b], X_GB.p(), p_GS);  // body forces act at the body origin
     weight += shiftWrench(SpatialVec(Vec3(0), m * g_G), p_GC, p_GS);
@@ -59,11 +60,18 @@ ForceTorqueReading readForceTorque(const SimTK::SimbodyMatterSubsystem& matter,
   return ForceTorqueReading{reexpress(R_SG, external_G), reexpress(R_SG, raw_G)};
 }
 
+Vec3 calcStationAcceleration(const SimTK::MobilizedBody& body, const SimTK::State& s,
+                             const SpatialVec& A_GB, const Vec3& p_B) {
+  const Vec3 r_G = body.getBodyRotation(s) * p_B;
+  const Vec3 w = body.getBodyAngularVelocity(s);
+  return A_GB[1] + A_GB[0] % r_G + w % (w % r_G);
+}
+
 ImuReading readImu(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s,
-                   const ImuSensor& imu, const Vec3& g_G) {
+                   const ImuSensor& imu, const SimTK::Vector_<SpatialVec>& A_GB, const Vec3& g_G) {
   const SimTK::MobilizedBody& body = matter.getMobilizedBody(imu.body);
   const SimTK::Rotation R_GI = body.getBodyRotation(s) * imu.X_BI.R();
-  const Vec3 a_G = body.findStationAccelerationInGround(s, imu.X_BI.p());
+  const Vec3 a_G = calcStationAcceleration(body, s, A_GB[imu.body], imu.X_BI.p());
   ImuReading r;
   r.R_WI = R_GI;
   r.w_I = ~R_GI * body.getBodyAngularVelocity(s);

@@ -5,11 +5,15 @@
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <map>
+#include <regex>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include "duet/input_error.h"
 
@@ -20,20 +24,24 @@ namespace {
   throw InputError(source + ": " + what);
 }
 
-/// Collects urdfdom's console_bridge errors so they can be reported as one line.
+/// Collects urdfdom's console_bridge errors so they can be reported as one line. All of them:
+/// the first is often generic ("Unable to parse component [nan]"), a later one names the
+/// element ("Malformed parent origin element for joint [j]").
 class CapturingOutput : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty()) first_error = text;
+    if (level < console_bridge::CONSOLE_BRIDGE_LOG_ERROR) return;
+    if (!errors.empty()) errors += "; ";
+    errors += text;
   }
-  std::string first_error;
+  std::string errors;  ///< "; "-separated
 };
 
 class ScopedCapture {
  public:
   ScopedCapture() { console_bridge::useOutputHandler(&output_); }
   ~ScopedCapture() { console_bridge::restorePreviousOutputHandler(); }
-  const std::string& firstError() const { return output_.first_error; }
+  const std::string& errors() const { return output_.errors; }
 
  private:
   CapturingOutput output_;
@@ -46,22 +54,110 @@ std::string attr(const TiXmlElement* e, const char* name) {
 
 /// Structural checks urdfdom does not make: unique names, one parent per link, one root, no
 /// cycles. Reports file, line and element.
+/// The value of the name="..." attribute in a start tag's attribute text, or "".
+std::string nameAttribute(const std::string& attributes) {
+  static const std::regex name_re(R"re((^|\s)name\s*=\s*("([^"]*)"|'([^']*)'))re");
+  std::smatch m;
+  if (!std::regex_search(attributes, m, name_re)) return "";
+  return m[3].matched ? m[3].str() : m[4].str();
+}
+
+/// For malformed XML (TinyXML names neither the element nor where it began): the innermost
+/// element left open at the first mismatched end tag or at the end of the text, as
+/// "link 'upper_link' opened at line 7 is not closed"; "" when every element is closed.
+std::string findUnclosedElement(const std::string& xml) {
+  struct Open {
+    std::string tag, name;
+    int line;
+  };
+  std::vector<Open> open;
+  int line = 1;
+  std::size_t i = 0;
+  const std::size_t n = xml.size();
+  auto advanceTo = [&](std::size_t to) {
+    for (; i < to && i < n; ++i)
+      if (xml[i] == '\n') ++line;
+  };
+  auto skipPast = [&](const std::string& end) {
+    const std::size_t e = xml.find(end, i);
+    advanceTo(e == std::string::npos ? n : e + end.size());
+  };
+  auto describe = [](const Open& o, const std::string& problem) {
+    return o.tag + (o.name.empty() ? "" : " '" + o.name + "'") + " opened at line " +
+           std::to_string(o.line) + " " + problem;
+  };
+  while (i < n) {
+    if (xml[i] != '<') {
+      advanceTo(i + 1);
+      continue;
+    }
+    if (xml.compare(i, 4, "<!--") == 0) {
+      skipPast("-->");
+    } else if (xml.compare(i, 9, "<![CDATA[") == 0) {
+      skipPast("]]>");
+    } else if (xml.compare(i, 2, "<?") == 0) {
+      skipPast("?>");
+    } else if (xml.compare(i, 2, "<!") == 0) {
+      skipPast(">");
+    } else {
+      const bool closing = i + 1 < n && xml[i + 1] == '/';
+      const int tag_line = line;
+      std::size_t k = i + (closing ? 2 : 1);
+      const std::size_t tag_begin = k;
+      while (k < n && !std::isspace(static_cast<unsigned char>(xml[k])) && xml[k] != '>' &&
+             xml[k] != '/')
+        ++k;
+      const std::string tag = xml.substr(tag_begin, k - tag_begin);
+      std::size_t e = k;
+      for (char quote = 0; e < n; ++e) {
+        const char c = xml[e];
+        if (quote) {
+          if (c == quote) quote = 0;
+        } else if (c == '"' || c == '\'') {
+          quote = c;
+        } else if (c == '>') {
+          break;
+        }
+      }
+      const std::string attributes = xml.substr(k, e - k);
+      if (e >= n) return describe({tag, nameAttribute(attributes), tag_line}, "has no closing '>'");
+      advanceTo(e + 1);
+      if (closing) {
+        if (open.empty()) return "";
+        if (open.back().tag != tag)
+          return describe(open.back(), "is not closed (found </" + tag + "> at line " +
+                                           std::to_string(tag_line) + ")");
+        open.pop_back();
+      } else if (attributes.empty() || attributes.back() != '/') {
+        open.push_back({tag, nameAttribute(attributes), tag_line});
+      }
+    }
+  }
+  return open.empty() ? "" : describe(open.back(), "is not closed (end of file)");
+}
+
 void checkTreeStructure(const std::string& xml, const std::string& source) {
   TiXmlDocument doc;
   doc.Parse(xml.c_str());
   if (doc.Error()) {
+    std::string desc = doc.ErrorDesc() ? doc.ErrorDesc() : "error";
+    while (!desc.empty() && (desc.back() == '.' || desc.back() == '\n')) desc.pop_back();
     std::ostringstream os;
     os << "malformed XML at line " << doc.ErrorRow() << ", column " << doc.ErrorCol() << ": "
-       << doc.ErrorDesc();
+       << desc;
+    if (const std::string unclosed = findUnclosedElement(xml); !unclosed.empty())
+      os << "; " << unclosed;
     fail(source, os.str());
   }
   const TiXmlElement* robot = doc.FirstChildElement("robot");
   if (!robot) fail(source, "no <robot> element");
   std::set<std::string> links;
+  std::vector<std::string> links_in_file_order;
   for (auto* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) {
     const std::string name = attr(l, "name");
     if (name.empty()) fail(source, "line " + std::to_string(l->Row()) + ": <link> without a name");
     if (!links.insert(name).second) fail(source, "link '" + name + "' is defined twice");
+    links_in_file_order.push_back(name);
   }
   std::map<std::string, std::string> parent_of;  // child link -> joint name
   std::map<std::string, std::string> parent_link;
@@ -85,10 +181,18 @@ void checkTreeStructure(const std::string& xml, const std::string& source) {
   std::vector<std::string> roots;
   for (const auto& l : links)
     if (!parent_of.count(l)) roots.push_back(l);
+  if (roots.empty() && !links_in_file_order.empty()) {
+    // Every link has a parent: walking up from any link ends on a cycle. Name a link on it.
+    std::set<std::string> seen;
+    std::string at = links_in_file_order.front();
+    while (seen.insert(at).second) at = parent_link[at];
+    fail(source, "link '" + at + "' lies on a kinematic loop (joint '" + parent_of[at] +
+                     "'); no link is without a parent, so there is no root link");
+  }
   if (roots.size() != 1) {
     std::string list;
     for (const auto& r : roots) list += (list.empty() ? "" : ", ") + r;
-    fail(source, roots.empty() ? "the joints form a kinematic loop (no root link)"
+    fail(source, roots.empty() ? "no <link> elements"
                                : "expected one root link, found " + std::to_string(roots.size()) +
                                      " (" + list + ")");
   }
@@ -241,9 +345,11 @@ UrdfModel UrdfModel::loadString(const std::string& xml, const std::string& sourc
   {
     ScopedCapture capture;
     parsed = urdf::parseURDF(xml);
-    if (!parsed) {
-      std::string why = capture.firstError().empty() ? "urdfdom could not parse the model"
-                                                     : capture.firstError();
+    // urdfdom may log an error and still return a model (an <inertial> it could not read is
+    // kept with mass 0): any logged error rejects the file.
+    if (!parsed || !capture.errors().empty()) {
+      std::string why =
+          capture.errors().empty() ? "urdfdom could not parse the model" : capture.errors();
       for (auto& c : why)
         if (c == '\n') c = ' ';
       fail(source, why);

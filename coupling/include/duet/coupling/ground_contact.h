@@ -33,8 +33,9 @@ class GroundContact : public SimTK::Force::Custom::Implementation {
   SimTK::SpatialVec calcBoxWrenchInGround(const SimTK::State& s, int box) const;
   /// Number of corners of box i currently below the ground plane (Position stage).
   int findCornersInContact(const SimTK::State& s, int box) const;
-  /// Accepts the anchors computed for the state `s` (call once per step, after the forces
-  /// for `s` were used). Resets anchors of corners that left the ground.
+  /// Accepts the anchors implied by the last force evaluation, which must have been at the
+  /// state `s` (call once per step, after the forces for `s` were used). Corners off the
+  /// ground lose their anchors.
   void commitStep(const SimTK::State& s);
   const GroundContactParams& params() const { return params_; }
 
@@ -48,6 +49,8 @@ class GroundContact : public SimTK::Force::Custom::Implementation {
     SimTK::Vec3 p_B;          ///< corner on the body
     bool anchored = false;    ///< stuck point exists
     SimTK::Vec2 anchor{0};    ///< ground point the tangential spring pulls toward
+    mutable bool touching_next = false;      ///< from the last calcForce
+    mutable SimTK::Vec2 anchor_next{0};
   };
   struct Box {
     SimTK::MobilizedBodyIndex body;

@@ -57,10 +57,15 @@ class CoSimulation {
   /// unknown link.
   void setExternalForce(const std::string& link, const SimTK::Vec3& p_L, const SimTK::Vec3& f_G);
   void clearExternalForces();
+  /// Generalized accelerations and body spatial accelerations (Ground) of the last dynamics
+  /// evaluation, i.e. at the start of the current control period while a Controller runs.
+  const SimTK::Vector& getUDot() const { return udot_; }
+  const SimTK::Vector_<SimTK::SpatialVec>& getBodyAccelerations() const { return A_GB_; }
   /// Joint commands for the robot (see robot::Robot::setCommands).
   void setCommands(const std::vector<double>& q_c, const std::vector<double>& qdot_c = {});
 
  private:
+  void evaluate();
   void integrate(const SimTK::Vector& udot);
 
   SimulationParams params_;
@@ -73,7 +78,8 @@ class CoSimulation {
   ExternalForces* external_ = nullptr;  ///< owned by its Force::Custom
   int sole_box_[2] = {-1, -1};
   SimTK::State state_;
-  SimTK::Vector qdot_;  ///< scratch
+  SimTK::Vector udot_, qdot_;
+  SimTK::Vector_<SimTK::SpatialVec> A_GB_;
 };
 
 }  // namespace duet::coupling

@@ -90,10 +90,12 @@ class Robot {
                    const std::vector<double>& qdot_c = {}) const;
   const std::vector<double>& commands() const { return commands_->q; }
 
-  /// Reads all sensors. Requires the state realized to Acceleration.
-  RobotSensors readSensors(const SimTK::State& s) const;
-  /// The servo torques (N m) needed for the current motion, encoder order (Acceleration stage).
-  std::vector<double> calcServoTorques(const SimTK::State& s) const;
+  /// Reads all sensors. Requires the Dynamics stage and the bodies' spatial accelerations
+  /// A_GB (one per body, Ground; e.g. from SimbodyMatterSubsystem::calcAccelerationIgnoringConstraints).
+  RobotSensors readSensors(const SimTK::State& s, const SimTK::Vector_<SimTK::SpatialVec>& A_GB) const;
+  /// The servo torques (N m) the commanded motion needs, encoder order, by inverse dynamics
+  /// with the applied forces of the state and the accelerations udot (Dynamics stage).
+  std::vector<double> calcServoTorques(const SimTK::State& s, const SimTK::Vector& udot) const;
 
  private:
   struct Commands {
@@ -104,6 +106,7 @@ class Robot {
     int q, u;  ///< the joint's entries in the state's q and u
   };
   const std::vector<Slot>& jointSlots(const SimTK::State& s) const;
+  const SimTK::MultibodySystem& system() const;
 
   std::shared_ptr<const RobotModel> model_;
   const SimTK::SimbodyMatterSubsystem& matter_;

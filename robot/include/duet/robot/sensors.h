@@ -52,14 +52,21 @@ std::vector<SimTK::MobilizedBodyIndex> findSubtree(const SimTK::SimbodyMatterSub
 /// Reads one F/T sensor by Newton-Euler over the distal subtree: what crosses the cut is the
 /// subtree's momentum rate less the forces applied to it. `applied` holds the system's applied
 /// body forces (MultibodySystem::getRigidBodyForces at Dynamics, gravity included); `g_G` is
-/// gravity in Ground. Requires the Acceleration stage.
+/// gravity in Ground; `A_GB` the bodies' spatial accelerations [alpha; a of the body origin]
+/// in Ground (one per body). Requires the Dynamics stage.
 ForceTorqueReading readForceTorque(const SimTK::SimbodyMatterSubsystem& matter,
                                    const SimTK::State& s, const ForceTorqueSensor& sensor,
                                    const SimTK::Vector_<SimTK::SpatialVec>& applied,
+                                   const SimTK::Vector_<SimTK::SpatialVec>& A_GB,
                                    const SimTK::Vec3& g_G);
 
-/// Reads the IMU (Acceleration stage).
+/// Reads the IMU (Velocity stage; accelerations from A_GB as above).
 ImuReading readImu(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s,
-                   const ImuSensor& imu, const SimTK::Vec3& g_G);
+                   const ImuSensor& imu, const SimTK::Vector_<SimTK::SpatialVec>& A_GB,
+                   const SimTK::Vec3& g_G);
+
+/// Acceleration in Ground of station p_B on body b, from its spatial acceleration A_GB[b].
+SimTK::Vec3 calcStationAcceleration(const SimTK::MobilizedBody& body, const SimTK::State& s,
+                                    const SimTK::SpatialVec& A_GB, const SimTK::Vec3& p_B);
 
 }  // namespace duet::robot
