@@ -2,12 +2,14 @@
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include <iostream>
 #include <string>
 
 #include "duet/experiments/bench.h"
 #include "duet/experiments/standing.h"
+#include "duet/experiments/walk.h"
 #include "duet/constants.h"
 #include "duet/input_error.h"
 #include "duet/robot/robot.h"
@@ -100,6 +102,100 @@ int runBench(const ModelOptions& o, double duration) {
   return 0;
 }
 
+struct WalkOptions {
+  double duration = 30.0;
+  std::string out;
+  std::string stabilizer = "on";
+  std::string footsteps;
+  double step_time = 1.0;
+  double double_support = 0.3;
+  double pelvis_height = 0.80;
+  std::vector<double> hand_force;  ///< fx fy fz on each hand, N, world
+  std::vector<double> push;        ///< fx fy fz t duration on the pelvis
+  double torso_yaw_amplitude = 0, elbow_amplitude = 0;
+};
+
+std::vector<duet::robot::StepCommand> readFootsteps(const std::string& path) {
+  YAML::Node doc;
+  try {
+    doc = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw duet::InputError(path + ": cannot open file");
+  } catch (const YAML::Exception& e) {
+    throw duet::InputError(path + ": " + e.what());
+  }
+  if (!doc.IsSequence()) throw duet::InputError(path + ": expected a list of steps");
+  std::vector<duet::robot::StepCommand> steps;
+  for (std::size_t i = 0; i < doc.size(); ++i) {
+    const YAML::Node& n = doc[i];
+    const std::string where = path + ": step " + std::to_string(i + 1);
+    duet::robot::StepCommand c;
+    try {
+      for (const auto& kv : n) {
+        const std::string key = kv.first.as<std::string>();
+        if (key == "foot") {
+          const std::string foot = kv.second.as<std::string>();
+          if (foot != "left" && foot != "right")
+            throw duet::InputError(where + ": foot '" + foot + "' is not left or right");
+          c.foot = foot == "left" ? duet::robot::Foot::Left : duet::robot::Foot::Right;
+        } else if (key == "dx") {
+          c.dx = kv.second.as<double>();
+        } else if (key == "dy") {
+          c.dy = kv.second.as<double>();
+        } else if (key == "dyaw") {
+          c.dyaw = kv.second.as<double>();
+        } else {
+          throw duet::InputError(where + ": unknown key '" + key + "'");
+        }
+      }
+    } catch (const YAML::Exception& e) {
+      throw duet::InputError(where + ": " + e.what());
+    }
+    steps.push_back(c);
+  }
+  return steps;
+}
+
+int runWalk(const ModelOptions& o, const WalkOptions& w) {
+  if (w.out.empty()) throw duet::InputError("--out: an output directory is required");
+  if (!(w.duration > 0)) throw duet::InputError("--duration: must be > 0");
+  duet::experiments::WalkParams p;
+  p.duration_s = w.duration;
+  p.walking.gait.step_s = w.step_time;
+  p.walking.gait.double_support_s = w.double_support;
+  p.walking.pelvis_height_m = w.pelvis_height;
+  if (w.stabilizer != "on" && w.stabilizer != "off")
+    throw duet::InputError("--stabilizer: '" + w.stabilizer + "' is not on or off");
+  p.walking.stabilizer.enabled = w.stabilizer == "on";
+  if (!w.footsteps.empty()) p.footsteps = readFootsteps(w.footsteps);
+  if (!w.hand_force.empty()) {
+    if (w.hand_force.size() != 3) throw duet::InputError("--hand-force: expected FX,FY,FZ");
+    for (const char* hand : duet::robot::ReemcNames::hand)
+      p.forces.push_back({hand, SimTK::Vec3(0.13, 0.02, 0),
+                          SimTK::Vec3(w.hand_force[0], w.hand_force[1], w.hand_force[2])});
+  }
+  if (!w.push.empty()) {
+    if (w.push.size() != 5 || !(w.push[4] > 0))
+      throw duet::InputError("--push: expected FX,FY,FZ,T,DURATION with DURATION > 0");
+    p.forces.push_back({duet::robot::ReemcNames::base, SimTK::Vec3(0),
+                        SimTK::Vec3(w.push[0], w.push[1], w.push[2]), w.push[3], w.push[3] + w.push[4]});
+  }
+  p.torso_yaw_amplitude_rad = w.torso_yaw_amplitude;
+  p.elbow_amplitude_rad = w.elbow_amplitude;
+  const auto r = duet::experiments::runWalk(loadModel(o), p, [](double f) {
+    std::cerr << "\rwalking " << int(100 * f) << "%" << std::flush;
+  });
+  std::cerr << "\rwalking 100%\n";
+  duet::experiments::writeWalkOutputs(r, p, w.out);
+  std::cout << "steps " << r.robot_steps << (r.fell ? ", FELL at " + std::to_string(*r.fall_time_s) + " s" : "")
+            << ", max landing error " << r.max_landing_error_m * 1e3 << " mm / "
+            << r.max_landing_yaw_error_rad * 180 / SimTK::Pi << " deg, ZMP in support "
+            << 100 * r.zmp_in_support_fraction << "%, max trunk tilt "
+            << r.max_trunk_tilt_rad * 180 / SimTK::Pi << " deg, max stance slide "
+            << r.max_stance_slide_m * 1e3 << " mm, " << r.real_time_factor << "x real time\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -116,6 +212,29 @@ int main(int argc, char** argv) {
   addModelOptions(stand, model_options);
   double duration = 10.0;
   stand->add_option("--duration", duration, "simulated seconds")->capture_default_str();
+
+  auto* walk = app.add_subcommand("walk", "the robot alone loops the box step");
+  addModelOptions(walk, model_options);
+  WalkOptions walk_options;
+  walk->add_option("--duration", walk_options.duration, "stepping time, s (one step per step time)")
+      ->capture_default_str();
+  walk->add_option("--out", walk_options.out, "output directory")->required();
+  walk->add_option("--stabilizer", walk_options.stabilizer, "on or off")->capture_default_str();
+  walk->add_option("--footsteps", walk_options.footsteps,
+                   "YAML list of steps {foot: left|right, dx, dy, dyaw} instead of the box step");
+  walk->add_option("--step-time", walk_options.step_time, "s per step")->capture_default_str();
+  walk->add_option("--double-support", walk_options.double_support, "s of each step in double support")
+      ->capture_default_str();
+  walk->add_option("--pelvis-height", walk_options.pelvis_height, "pelvis height while walking, m")
+      ->capture_default_str();
+  walk->add_option("--hand-force", walk_options.hand_force, "constant force on each hand, N (world): FX,FY,FZ")
+      ->delimiter(',');
+  walk->add_option("--push", walk_options.push, "push on the pelvis: FX,FY,FZ,T,DURATION (N, s)")
+      ->delimiter(',');
+  walk->add_option("--torso-yaw-amplitude", walk_options.torso_yaw_amplitude,
+                   "torso yaw oscillation at the step rate, rad");
+  walk->add_option("--elbow-amplitude", walk_options.elbow_amplitude,
+                   "elbow oscillation at the step rate, rad");
 
   auto* bench = app.add_subcommand("bench", "print the benchmark figures of README.md");
   addModelOptions(bench, model_options);
@@ -137,6 +256,7 @@ int main(int argc, char** argv) {
     if (*model) return runModel(model_options, as_json);
     if (*stand) return runStand(model_options, duration);
     if (*bench) return runBench(model_options, bench_duration);
+    if (*walk) return runWalk(model_options, walk_options);
   } catch (const duet::InputError& e) {
     std::cerr << "duet: " << e.what() << "\n";
     return 2;

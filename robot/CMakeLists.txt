@@ -2,7 +2,10 @@ add_library(duet_robot
   src/urdf_model.cpp
   src/multibody_builder.cpp
   src/sensors.cpp
-  src/robot.cpp)
+  src/robot.cpp
+  src/footsteps.cpp
+  src/preview_control.cpp
+  src/walking.cpp)
 add_library(duet::robot ALIAS duet_robot)
 target_include_directories(duet_robot PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

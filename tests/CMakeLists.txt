@@ -22,6 +22,9 @@ duet_test(test_standing)
 duet_test(test_bad_input)
 target_link_libraries(test_bad_input PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_bad_input duet)
+duet_test(test_footsteps)
+duet_test(test_preview_control)
+duet_test(test_leg_ik)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/helper_tests.cmake OPTIONAL)
 

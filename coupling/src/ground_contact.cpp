@@ -34,14 +34,17 @@ Vec3 GroundContact::cornerForce(const SimTK::State& s, const SimTK::MobilizedBod
   const Vec2 p_t(p[0], p[1]), v_t(v[0], v[1]);
   const Vec2 anchor = c.anchored ? c.anchor : p_t;
   const double kt = params_.tangential_stiffness_N_per_m;
-  Vec2 ft = -kt * (p_t - anchor) - params_.tangential_damping_N_s_per_m * v_t;
   const double limit = params_.friction_coefficient * fn;
-  const double norm = ft.norm();
+  // Stick or slip is decided on the spring alone (the bristle), so a damping transient does not
+  // drag the anchor; the total is then held within the Coulomb cone.
+  Vec2 spring = -kt * (p_t - anchor);
   Vec2 new_anchor = anchor;
-  if (norm > limit) {  // sliding: the force saturates and the anchor follows the corner
-    ft = norm > 0 ? ft * (limit / norm) : Vec2(0);
-    new_anchor = p_t + ft / kt;
+  if (spring.norm() > limit) {
+    spring *= limit / spring.norm();
+    new_anchor = p_t + spring / kt;
   }
+  Vec2 ft = spring - params_.tangential_damping_N_s_per_m * v_t;
+  if (ft.norm() > limit) ft *= limit / ft.norm();
   if (anchor_out) {
     *anchor_out = new_anchor;
     c.touching_next = true;
@@ -71,6 +74,14 @@ SimTK::SpatialVec GroundContact::calcBoxWrenchInGround(const SimTK::State& s, in
     w[1] += f;
   }
   return w;
+}
+
+std::vector<Vec3> GroundContact::findBoxCornersInGround(const SimTK::State& s, int i) const {
+  const Box& b = boxes_.at(i);
+  const SimTK::MobilizedBody& body = matter_.getMobilizedBody(b.body);
+  std::vector<Vec3> out;
+  for (const Corner& c : b.corners) out.push_back(body.findStationLocationInGround(s, c.p_B));
+  return out;
 }
 
 int GroundContact::findCornersInContact(const SimTK::State& s, int i) const {

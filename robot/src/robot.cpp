@@ -141,6 +141,13 @@ ForceTorqueSensor Robot::makeForceTorque(const char* joint, const char* frame) c
   return ForceTorqueSensor{f.body, f.X_BL, findSubtree(matter_, f.body)};
 }
 
+int Robot::jointIndex(const std::string& name) const {
+  const auto& names = ReemcNames::joints();
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (name == names[i]) return int(i);
+  throw InputError("unknown joint '" + name + "'");
+}
+
 const SimTK::MobilizedBody& Robot::body(const std::string& link) const {
   return matter_.getMobilizedBody(built_.link(link).body);
 }

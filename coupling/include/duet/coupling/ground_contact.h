@@ -12,9 +12,9 @@ namespace duet::coupling {
 /// Per-corner contact law parameters (docs/parameters.md gives each one's source).
 struct GroundContactParams {
   double normal_stiffness_N_per_m = 5e5;
-  double normal_damping_N_s_per_m = 2e3;
+  double normal_damping_N_s_per_m = 1.2e4;
   double tangential_stiffness_N_per_m = 5e5;
-  double tangential_damping_N_s_per_m = 2e3;
+  double tangential_damping_N_s_per_m = 1e3;
   double friction_coefficient = 0.8;
 };
 
@@ -31,6 +31,8 @@ class GroundContact : public SimTK::Force::Custom::Implementation {
   /// Net contact wrench on box i, [torque about the box's own frame origin; force], in Ground.
   /// Requires the Velocity stage (calls the force law).
   SimTK::SpatialVec calcBoxWrenchInGround(const SimTK::State& s, int box) const;
+  /// The 8 corners of box i in Ground (Position stage).
+  std::vector<SimTK::Vec3> findBoxCornersInGround(const SimTK::State& s, int box) const;
   /// Number of corners of box i currently below the ground plane (Position stage).
   int findCornersInContact(const SimTK::State& s, int box) const;
   /// Accepts the anchors implied by the last force evaluation, which must have been at the

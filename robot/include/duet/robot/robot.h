@@ -75,7 +75,11 @@ class Robot {
         ServoParams servo = {});
 
   const RobotModel& model() const { return *model_; }
+  const std::shared_ptr<const RobotModel>& sharedModel() const { return model_; }
+  /// Encoder index of a joint. @throws duet::InputError for an unknown name.
+  int jointIndex(const std::string& name) const;
   const BuiltMultibody& built() const { return built_; }
+  const SimTK::SimbodyMatterSubsystem& matter() const { return matter_; }
   const SimTK::MobilizedBody& body(const std::string& link) const;
   /// Pose of a URDF link frame in Ground (Position stage).
   SimTK::Transform findLinkTransformInGround(const SimTK::State& s, const std::string& link) const;

@@ -1,0 +1,74 @@
+#pragma once
+// The robot alone stepping the box step (or any footstep plan) in the contact simulation, with
+// its arms held in a posture: the walking issue's scenario and its figures.
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "duet/coupling/simulation.h"
+#include "duet/robot/walking.h"
+
+namespace duet::experiments {
+
+/// A force on a robot link over a time window (world frame, N).
+struct TimedForce {
+  std::string link;
+  SimTK::Vec3 p_L{0};     ///< point on the link, in its frame
+  SimTK::Vec3 f_G{0};
+  double t_start = 0, t_end = SimTK::Infinity;
+};
+
+struct WalkParams {
+  double duration_s = 30.0;   ///< stepping time; the plan adds its start and end holds
+  int num_steps = -1;         ///< -1: one box step per step_s of duration_s
+  std::vector<robot::StepCommand> footsteps;  ///< empty: the box step
+  robot::WalkingParams walking;
+  coupling::SimulationParams sim;
+  double sample_rate_hz = 100;
+  std::vector<TimedForce> forces;
+  /// Upper-body disturbance: torso yaw +-amplitude and each hand's elbow sweep, at step rate.
+  double torso_yaw_amplitude_rad = 0;
+  double elbow_amplitude_rad = 0;
+  double fall_tilt_rad = 30.0 * SimTK::Pi / 180;  ///< trunk tilt that ends the run
+  double fall_base_height_m = 0.5;                ///< base below this ends the run
+};
+
+struct WalkEvent {
+  double t = 0;
+  std::string actor, kind, detail;
+};
+
+struct WalkResult {
+  bool fell = false;
+  std::optional<double> fall_time_s;
+  int robot_steps = 0;                 ///< landings completed
+  double max_landing_error_m = 0;
+  double max_landing_yaw_error_rad = 0;
+  double zmp_in_support_fraction = 0;
+  double min_zmp_margin_m = 0;         ///< signed distance to the support polygon edge (min)
+  double max_trunk_tilt_rad = 0;       ///< max of |roll|, |pitch|
+  double max_stance_slide_m = 0;
+  double com_height_m = 0;
+  double duration_s = 0;               ///< simulated, holds included
+  double wall_time_s = 0, real_time_factor = 0;
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> samples;  ///< one row per sample, `columns` order
+  std::vector<WalkEvent> events;
+};
+
+/// The arms in the open position: forearms forward (elbows at 90 deg), everything else zero
+/// (issue 4 refines palms and hand height). Encoder order, legs zero.
+std::vector<double> openArmPosture();
+
+/// @throws duet::InputError for an infeasible plan or bad parameter, before simulating.
+WalkResult runWalk(std::shared_ptr<const robot::RobotModel> model, const WalkParams& params,
+                   const std::function<void(double)>& progress = {});
+
+/// Writes DIR/summary.json, timeseries.csv, events.csv (each to a temporary name, then renamed).
+/// `summary_extra` is merged into the summary (e.g. the resolved configuration).
+void writeWalkOutputs(const WalkResult& r, const WalkParams& p, const std::string& dir);
+
+}  // namespace duet::experiments

@@ -1,0 +1,369 @@
+#include "duet/experiments/walk.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "duet/input_error.h"
+#include "duet/experiments/standing.h"
+
+namespace duet::experiments {
+
+using robot::Foot;
+using robot::ReemcNames;
+using SimTK::Vec3;
+
+std::vector<double> openArmPosture() {
+  std::vector<double> q(ReemcNames::joints().size(), 0.0);
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    const std::string n = ReemcNames::joints()[i];
+    if (n == "arm_left_4_joint" || n == "arm_right_4_joint") q[i] = SimTK::Pi / 2;
+  }
+  return q;
+}
+
+namespace {
+
+using Point = Eigen::Vector2d;
+
+/// Convex hull (counter-clockwise, Andrew's monotone chain).
+std::vector<Point> convexHull(std::vector<Point> pts) {
+  std::sort(pts.begin(), pts.end(), [](const Point& a, const Point& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  if (pts.size() < 3) return pts;
+  auto cross = [](const Point& o, const Point& a, const Point& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  };
+  std::vector<Point> h(2 * pts.size());
+  std::size_t k = 0;
+  for (const Point& p : pts) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p) <= 0) --k;
+    h[k++] = p;
+  }
+  for (std::size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+/// Signed distance from p to the polygon's boundary: positive inside (CCW hull).
+double signedMargin(const std::vector<Point>& hull, const Point& p) {
+  if (hull.size() < 3) return -SimTK::Infinity;
+  double margin = SimTK::Infinity;
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Point a = hull[i], b = hull[(i + 1) % hull.size()];
+    const Point e = (b - a).normalized();
+    margin = std::min(margin, e.x() * (p - a).y() - e.y() * (p - a).x());
+  }
+  return margin;
+}
+
+double trunkTilt(const SimTK::Rotation& R_WB) {
+  // max(|roll|, |pitch|) of the base, from its z axis.
+  const Vec3 z = R_WB.z();
+  return std::max(std::abs(std::atan2(z[1], z[2])), std::abs(std::atan2(z[0], z[2])));
+}
+
+double wrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
+robot::FootstepPlan makePlan(const WalkParams& p) {
+  const auto& g = p.walking.gait;
+  if (!p.footsteps.empty()) {
+    return robot::FootstepPlan(robot::FootPose{{0, 0.075}, 0}, robot::FootPose{{0, -0.075}, 0},
+                               p.footsteps, g, p.walking.limits);
+  }
+  if (!(p.duration_s > 0)) throw InputError("--duration: must be > 0");
+  const int n = p.num_steps >= 0 ? p.num_steps : int(std::floor(p.duration_s / g.step_s + 1e-9));
+  return robot::FootstepPlan::boxStep(n, 0.075, g, p.walking.limits);
+}
+
+/// The standing posture the walk starts from: legs by IK for the pelvis upright at the walking
+/// height over the feet's midpoint, arms in the open position.
+std::vector<double> initialPosture(const robot::Robot& robot, const WalkParams& p) {
+  std::vector<double> q = openArmPosture();
+  const robot::LegGeometry leg = robot::LegGeometry::fromRobot(robot);
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  X_WB.translation() = Eigen::Vector3d(0, 0, p.walking.pelvis_height_m);
+  const char* names[2][6] = {{"leg_left_1_joint", "leg_left_2_joint", "leg_left_3_joint",
+                              "leg_left_4_joint", "leg_left_5_joint", "leg_left_6_joint"},
+                             {"leg_right_1_joint", "leg_right_2_joint", "leg_right_3_joint",
+                              "leg_right_4_joint", "leg_right_5_joint", "leg_right_6_joint"}};
+  for (int side = 0; side < 2; ++side) {
+    Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
+    X_WS.translation() = Eigen::Vector3d(0, side == 0 ? 0.075 : -0.075, 0);
+    Eigen::Matrix<double, 6, 1> qs;
+    if (!robot::solveLegIk(leg, side, X_WB, X_WS, qs))
+      throw InputError("walking.pelvis_height_m: " + std::to_string(p.walking.pelvis_height_m) +
+                       " m is out of the legs' reach");
+    for (int j = 0; j < 6; ++j) q[robot.jointIndex(names[side][j])] = qs[j];
+  }
+  return q;
+}
+
+class WalkRecorder {
+ public:
+  WalkRecorder(const coupling::CoSimulation& sim, const robot::WalkingController& wc,
+               const WalkParams& p, WalkResult& r)
+      : sim_(sim), wc_(wc), p_(p), r_(r) {
+    r_.columns = {"t",           "left_hand_x", "left_hand_y", "left_hand_z", "right_hand_x",
+                  "right_hand_y", "right_hand_z", "left_ft_fx",  "left_ft_fy",  "left_ft_fz",
+                  "right_ft_fx", "right_ft_fy", "right_ft_fz", "torso_yaw",   "torso_pitch",
+                  "robot_com_x", "robot_com_y", "zmp_x",       "zmp_y",       "zmp_ref_x",
+                  "zmp_ref_y",   "com_ref_x",   "com_ref_y",   "left_fz",     "right_fz",
+                  "zmp_margin"};
+    torso_[0] = sim.robot().jointIndex("torso_1_joint");
+    torso_[1] = sim.robot().jointIndex("torso_2_joint");
+    r_.min_zmp_margin_m = SimTK::Infinity;
+  }
+
+  void tick(const robot::RobotSensors& sensors, bool sample) {
+    const auto& s = sim_.getState();
+    const auto& robot = sim_.robot();
+    const double t = s.getTime();
+    const auto& st = wc_.status();
+    const double threshold = wc_.params().stabilizer.min_contact_force_N;
+    std::array<double, 2> fz{};
+    const Eigen::Vector2d zmp =
+        robot::WalkingController::calcMeasuredZmp(robot, s, sensors, threshold, fz);
+    for (int side = 0; side < 2; ++side) trackFoot(side, fz[side] >= threshold, t);
+    checkLandings(t);
+    if (!sample) return;
+    std::vector<Point> corners;
+    for (int side = 0; side < 2; ++side) {
+      if (fz[side] < threshold) continue;
+      for (const Vec3& c : sim_.ground().findBoxCornersInGround(s, sim_.soleBox(side)))
+        if (c[2] < 0.005) corners.emplace_back(c[0], c[1]);  // bottom face
+    }
+    const double margin = std::isnan(zmp.x()) ? -SimTK::Infinity : signedMargin(convexHull(corners), zmp);
+    ++samples_;
+    if (margin >= 0) ++inside_;
+    r_.min_zmp_margin_m = std::min(r_.min_zmp_margin_m, margin);
+    const SimTK::Transform X_WB = robot.findLinkTransformInGround(s, ReemcNames::base);
+    r_.max_trunk_tilt_rad = std::max(r_.max_trunk_tilt_rad, trunkTilt(X_WB.R()));
+    std::vector<double> row{t};
+    for (int side = 0; side < 2; ++side) {
+      const Vec3 p_B = ~X_WB * robot.findLinkTransformInGround(s, ReemcNames::hand[side]).p();
+      row.insert(row.end(), {p_B[0], p_B[1], p_B[2]});
+    }
+    for (int side = 0; side < 2; ++side) {
+      const SimTK::Rotation R_BS =
+          ~X_WB.R() * robot.findLinkTransformInGround(s, ReemcNames::wrist_ft[side]).R();
+      const Vec3 f_B = R_BS * sensors.wrist[side].external_S[1];
+      row.insert(row.end(), {f_B[0], f_B[1], f_B[2]});
+    }
+    const Vec3 com = sim_.matter().calcSystemMassCenterLocationInGround(s);
+    row.insert(row.end(), {sensors.q[torso_[0]], sensors.q[torso_[1]], com[0], com[1], zmp.x(),
+                           zmp.y(), st.zmp_ref.x(), st.zmp_ref.y(), st.com_ref.x(),
+                           st.com_ref.y(), fz[0], fz[1], margin});
+    r_.samples.push_back(std::move(row));
+  }
+
+  void finish() {
+    r_.zmp_in_support_fraction = samples_ ? double(inside_) / samples_ : 0;
+    if (!std::isfinite(r_.min_zmp_margin_m)) r_.min_zmp_margin_m = 0;
+  }
+
+ private:
+  void trackFoot(int side, bool contact, double t) {
+    const auto& s = sim_.getState();
+    const Vec3 p = sim_.robot().findLinkTransformInGround(s, ReemcNames::sole[side]).p();
+    const std::string foot = side == 0 ? "left" : "right";
+    if (contact != in_contact_[side]) {
+      const robot::PlannedStep* step = wc_.plan().stepAt(t);
+      const std::string detail =
+          "foot=" + foot + (step ? " step=" + std::to_string(step->index + 1) : std::string());
+      r_.events.push_back({t, "robot", contact ? "landing" : "liftoff", detail});
+      in_contact_[side] = contact;
+      contact_since_[side] = t;
+      anchored_[side] = false;
+    }
+    if (!contact) return;
+    // Ignore the first 50 ms of a contact (touch-down transient), then track the drift.
+    if (!anchored_[side] && t - contact_since_[side] >= 0.05) {
+      anchor_[side] = p;
+      anchored_[side] = true;
+    }
+    if (anchored_[side]) {
+      const Vec3 d = p - anchor_[side];
+      r_.max_stance_slide_m = std::max(r_.max_stance_slide_m, std::hypot(d[0], d[1]));
+    }
+  }
+
+  void checkLandings(double t) {
+    const auto& steps = wc_.plan().steps();
+    const double settle = wc_.plan().gait().double_support_s / 2;
+    while (next_landing_ < steps.size() && t >= steps[next_landing_].t_landing + settle) {
+      const robot::PlannedStep& step = steps[next_landing_++];
+      const int side = step.foot == Foot::Left ? 0 : 1;
+      const SimTK::Transform X = sim_.robot().findLinkTransformInGround(sim_.getState(), ReemcNames::sole[side]);
+      const double err = std::hypot(X.p()[0] - step.to.p.x(), X.p()[1] - step.to.p.y());
+      const Vec3 x_axis = X.R().x();
+      const double yaw_err = std::abs(wrapAngle(std::atan2(x_axis[1], x_axis[0]) - step.to.yaw));
+      r_.max_landing_error_m = std::max(r_.max_landing_error_m, err);
+      r_.max_landing_yaw_error_rad = std::max(r_.max_landing_yaw_error_rad, yaw_err);
+      ++r_.robot_steps;
+    }
+  }
+
+  const coupling::CoSimulation& sim_;
+  const robot::WalkingController& wc_;
+  const WalkParams& p_;
+  WalkResult& r_;
+  int torso_[2] = {0, 0};
+  long samples_ = 0, inside_ = 0;
+  std::size_t next_landing_ = 0;
+  bool in_contact_[2] = {true, true}, anchored_[2] = {false, false};
+  double contact_since_[2] = {0, 0};
+  Vec3 anchor_[2] = {Vec3(0), Vec3(0)};
+};
+
+void applyForces(coupling::CoSimulation& sim, const std::vector<TimedForce>& forces, double t,
+                 std::vector<bool>& active) {
+  for (std::size_t i = 0; i < forces.size(); ++i) {
+    const bool on = t >= forces[i].t_start && t < forces[i].t_end;
+    if (on == active[i]) continue;
+    active[i] = on;
+    // Sum every active force on the same link (setExternalForce replaces per link).
+    Vec3 f(0);
+    for (std::size_t j = 0; j < forces.size(); ++j)
+      if (active[j] && forces[j].link == forces[i].link) f += forces[j].f_G;
+    sim.setExternalForce(forces[i].link, forces[i].p_L, f);
+  }
+}
+
+}  // namespace
+
+WalkResult runWalk(std::shared_ptr<const robot::RobotModel> model, const WalkParams& p,
+                   const std::function<void(double)>& progress) {
+  if (!(p.sample_rate_hz > 0)) throw InputError("sample rate must be > 0");
+  robot::FootstepPlan plan = makePlan(p);
+  coupling::CoSimulation sim(model, p.sim);
+  for (const auto& f : p.forces) sim.robot().built().link(f.link);  // unknown link -> InputError
+  sim.placeStanding(initialPosture(sim.robot(), p));
+  robot::WalkingController wc(sim.robot(), plan, p.walking, sim.getState());
+
+  WalkResult r;
+  r.com_height_m = wc.comHeight();
+  WalkRecorder recorder(sim, wc, p, r);
+  std::vector<double> q_c = sim.robot().commands(), qdot_c(q_c.size(), 0.0);
+  const std::vector<double> q_arms = q_c;
+  const int torso_yaw = sim.robot().jointIndex("torso_1_joint");
+  const int elbows[2] = {sim.robot().jointIndex("arm_left_4_joint"),
+                         sim.robot().jointIndex("arm_right_4_joint")};
+  std::vector<bool> active(p.forces.size(), false);
+
+  const double dt = p.sim.control_period_s;
+  const long ticks = std::lround(plan.endTime() / dt);
+  const long sample_every = std::max(1L, std::lround(1.0 / (p.sample_rate_hz * dt)));
+  const double w_step = 2 * SimTK::Pi / (2 * p.walking.gait.step_s);  // one swing per step
+  const auto start = std::chrono::steady_clock::now();
+  long k = 0;
+  for (; k < ticks && !r.fell; ++k) {
+    applyForces(sim, p.forces, sim.time(), active);
+    sim.advance([&](const robot::RobotSensors& sensors) {
+      const double t = sensors.t;
+      wc.update(sim.getState(), sensors, q_c, qdot_c);
+      const double phase = std::sin(w_step * t);
+      q_c[torso_yaw] = q_arms[torso_yaw] + p.torso_yaw_amplitude_rad * phase;
+      qdot_c[torso_yaw] = p.torso_yaw_amplitude_rad * w_step * std::cos(w_step * t);
+      for (int e : elbows) {
+        q_c[e] = q_arms[e] + p.elbow_amplitude_rad * phase;
+        qdot_c[e] = p.elbow_amplitude_rad * w_step * std::cos(w_step * t);
+      }
+      sim.setCommands(q_c, qdot_c);
+      recorder.tick(sensors, k % sample_every == 0);
+      const SimTK::Transform X_WB = sim.robot().findLinkTransformInGround(sim.getState(), ReemcNames::base);
+      if (trunkTilt(X_WB.R()) > p.fall_tilt_rad || X_WB.p()[2] < p.fall_base_height_m) {
+        r.fell = true;
+        r.fall_time_s = t;
+        r.events.push_back({t, "robot", "fall", "trunk tilt or base height beyond limits"});
+      }
+    });
+    if (progress && ticks >= 100 && k % (ticks / 100) == 0) progress(double(k) / ticks);
+  }
+  recorder.finish();
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.duration_s = sim.time();
+  r.real_time_factor = r.duration_s / r.wall_time_s;
+  std::stable_sort(r.events.begin(), r.events.end(),
+                   [](const WalkEvent& a, const WalkEvent& b) { return a.t < b.t; });
+  return r;
+}
+
+namespace {
+
+void writeAtomically(const std::filesystem::path& path, const std::string& text) {
+  const std::filesystem::path tmp = path.parent_path() / ("." + path.filename().string() + ".tmp");
+  {
+    std::ofstream out(tmp);
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+    out << text;
+    if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+std::string csvEscape(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+}  // namespace
+
+void writeWalkOutputs(const WalkResult& r, const WalkParams& p, const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  nlohmann::json j;
+  j["signals"] = "NS";
+  j["duration_s"] = r.duration_s;
+  j["seed"] = 1;
+  j["partner"] = "none";
+  j["fell"] = r.fell;
+  j["fall_time_s"] = r.fall_time_s ? nlohmann::json(*r.fall_time_s) : nlohmann::json(nullptr);
+  j["safety_stop"] = false;
+  j["safety_stop_time_s"] = nullptr;
+  j["robot_steps"] = r.robot_steps;
+  j["max_landing_error_m"] = r.max_landing_error_m;
+  j["max_landing_yaw_error_rad"] = r.max_landing_yaw_error_rad;
+  j["zmp_in_support_fraction"] = r.zmp_in_support_fraction;
+  j["min_zmp_margin_m"] = r.min_zmp_margin_m;
+  j["max_trunk_tilt_rad"] = r.max_trunk_tilt_rad;
+  j["max_stance_slide_m"] = r.max_stance_slide_m;
+  j["com_height_m"] = r.com_height_m;
+  j["config"] = {{"walking.step_s", p.walking.gait.step_s},
+                 {"walking.double_support_s", p.walking.gait.double_support_s},
+                 {"walking.swing_height_m", p.walking.gait.swing_height_m},
+                 {"walking.pelvis_height_m", p.walking.pelvis_height_m},
+                 {"walking.stabilizer", p.walking.stabilizer.enabled},
+                 {"trial.duration_s", p.duration_s}};
+  j["run"] = {{"wall_time_s", r.wall_time_s}, {"real_time_factor", r.real_time_factor}};
+  writeAtomically(std::filesystem::path(dir) / "summary.json", j.dump(2) + "\n");
+
+  std::ostringstream ts;
+  ts << std::setprecision(9);
+  for (std::size_t i = 0; i < r.columns.size(); ++i) ts << (i ? "," : "") << r.columns[i];
+  ts << "\n";
+  for (const auto& row : r.samples) {
+    for (std::size_t i = 0; i < row.size(); ++i) ts << (i ? "," : "") << row[i];
+    ts << "\n";
+  }
+  writeAtomically(std::filesystem::path(dir) / "timeseries.csv", ts.str());
+
+  std::ostringstream ev;
+  ev << std::setprecision(9) << "t,actor,kind,detail\n";
+  for (const auto& e : r.events)
+    ev << e.t << "," << e.actor << "," << e.kind << "," << csvEscape(e.detail) << "\n";
+  writeAtomically(std::filesystem::path(dir) / "events.csv", ev.str());
+}
+
+}  // namespace duet::experiments

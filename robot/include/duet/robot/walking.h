@@ -1,0 +1,113 @@
+#pragma once
+// The walking controller: footstep plan -> ZMP reference -> preview-controlled COM -> pelvis
+// and foot poses -> analytic leg IK -> 12 leg joint commands, with a stabilizer in the loop
+// (ZMP-offset compensation, COM tilt feedback and foot damping control after Kajita 2010).
+// Runs at the walking period (5 ms, PAL's delta_T) inside the 1 kHz control tick.
+
+#include <Eigen/Geometry>
+#include <Simbody.h>
+
+#include <array>
+#include <vector>
+
+#include "duet/robot/footsteps.h"
+#include "duet/robot/preview_control.h"
+#include "duet/robot/robot.h"
+
+namespace duet::robot {
+
+/// REEM-C's leg as the analytic IK sees it: three hip axes (z, x, y) meeting at the hip
+/// point, knee (y), ankle pitch (y) and roll (x) meeting at the ankle point (facts §1, §8).
+struct LegGeometry {
+  std::array<Eigen::Vector3d, 2> p_BH;  ///< hip points in the base frame (left, right), m
+  double thigh_m = 0.3, shank_m = 0.3;
+  double ankle_height_m = 0.117;        ///< ankle point above the sole frame
+  /// Reads the numbers off the assembled model at its zero pose.
+  static LegGeometry fromRobot(const Robot& robot);
+};
+
+/// Leg joint angles [hip yaw, hip roll, hip pitch, knee, ankle pitch, ankle roll] (rad) that
+/// put the sole frame at X_WS given the pelvis at X_WB (Kajita et al., Introduction to
+/// Humanoid Robotics, §2.5). Returns false when the sole is out of reach (the leg is then
+/// straightened toward it).
+bool solveLegIk(const LegGeometry& leg, int side, const Eigen::Isometry3d& X_WB,
+                const Eigen::Isometry3d& X_WS, Eigen::Matrix<double, 6, 1>& q);
+
+struct StabilizerParams {
+  bool enabled = true;
+  double zmp_offset_time_constant_s = 0.4;  ///< low-pass of (measured - model) ZMP
+  double max_zmp_offset_m = 0.05;           ///< clamp of that offset
+  double tilt_gain = 1.0;                   ///< COM command correction per m of COM tilt error
+  double max_tilt_correction_m = 0.04;
+  double ankle_damping_N_m_s_per_rad = 100;  ///< D, hrpsys eefm_rot_damping_gain
+  double ankle_time_constant_s = 1.5;        ///< T, hrpsys eefm_rot_time_const
+  double max_ankle_offset_rad = 0.1745;      ///< 10 deg, hrpsys limit
+  double min_contact_force_N = 20;           ///< below this a foot is not in contact
+};
+
+struct WalkingParams {
+  GaitParams gait;
+  StepLimits limits;
+  PreviewParams preview;          ///< com_height_m is replaced at start-up by the model's
+  double pelvis_height_m = 0.80;  ///< constant pelvis height over the ground while walking
+  StabilizerParams stabilizer;
+};
+
+/// What the controller knows and commands at its latest update (world frame, m).
+struct WalkingStatus {
+  double t = 0;
+  Eigen::Vector2d zmp_ref = Eigen::Vector2d::Zero();     ///< plan's reference
+  Eigen::Vector2d zmp_model = Eigen::Vector2d::Zero();   ///< preview model's ZMP
+  Eigen::Vector2d zmp_measured = Eigen::Vector2d::Zero();  ///< from the ankle F/T sensors
+  Eigen::Vector2d zmp_offset = Eigen::Vector2d::Zero();    ///< stabilizer's estimate
+  Eigen::Vector2d com_ref = Eigen::Vector2d::Zero();
+  Eigen::Vector2d com_measured = Eigen::Vector2d::Zero();
+  std::array<Eigen::Vector2d, 2> ankle_offset{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  std::array<double, 2> contact_force_N{0, 0};
+  bool ik_ok = true;
+};
+
+class WalkingController {
+ public:
+  /// `s` is the standing start state (realized to Position): it fixes the COM height used by
+  /// the preview gains and the arm posture held while walking.
+  WalkingController(const Robot& robot, FootstepPlan plan, WalkingParams params,
+                    const SimTK::State& s);
+
+  /// One 1 kHz tick: every params.preview.period_s recomputes the leg joint targets; every
+  /// tick writes the interpolated leg commands and their velocity into q_c, qdot_c (encoder
+  /// order; non-leg entries untouched).
+  void update(const SimTK::State& s, const RobotSensors& sensors, std::vector<double>& q_c,
+              std::vector<double>& qdot_c);
+
+  const FootstepPlan& plan() const { return plan_; }
+  const WalkingStatus& status() const { return status_; }
+  const WalkingParams& params() const { return params_; }
+  double comHeight() const { return params_.preview.com_height_m; }
+
+  /// Measured ZMP (world) from the two ankle F/T readings, with each foot's vertical force.
+  static Eigen::Vector2d calcMeasuredZmp(const Robot& robot, const SimTK::State& s,
+                                         const RobotSensors& sensors, double min_force_N,
+                                         std::array<double, 2>& fz);
+
+ private:
+  void replan(const SimTK::State& s, const RobotSensors& sensors);
+  Eigen::Isometry3d footTarget(int side, double t) const;
+
+  const Robot& robot_;
+  FootstepPlan plan_;
+  WalkingParams params_;
+  LegGeometry leg_;
+  PreviewGains gains_;
+  std::array<PreviewAxis, 2> axes_;
+  std::array<int, 12> leg_index_{};  ///< encoder indices of the 12 leg joints (left 6, right 6)
+  Eigen::Matrix<double, 12, 1> q_target_prev_, q_target_;
+  double t_next_update_ = 0, t_last_update_ = 0;
+  Eigen::Vector2d zmp_offset_ = Eigen::Vector2d::Zero();
+  std::array<Eigen::Vector2d, 2> ankle_offset_{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  Eigen::Vector3d com_offset_B_ = Eigen::Vector3d::Zero();  ///< whole-body COM from the pelvis
+  WalkingStatus status_;
+  bool started_ = false;
+};
+
+}  // namespace duet::robot

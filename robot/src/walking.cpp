@@ -1,0 +1,257 @@
+#include "duet/robot/walking.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "duet/constants.h"
+
+namespace duet::robot {
+
+namespace {
+
+Eigen::Vector3d toEigen(const SimTK::Vec3& v) { return {v[0], v[1], v[2]}; }
+
+Eigen::Matrix3d toEigen(const SimTK::Rotation& R) {
+  Eigen::Matrix3d m;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m(i, j) = R[i][j];
+  return m;
+}
+
+Eigen::Isometry3d toEigen(const SimTK::Transform& X) {
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = toEigen(X.R());
+  out.translation() = toEigen(X.p());
+  return out;
+}
+
+Eigen::Matrix3d rotX(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).toRotationMatrix(); }
+Eigen::Matrix3d rotY(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
+Eigen::Matrix3d rotZ(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
+
+const char* kLegJoints[2][6] = {
+    {"leg_left_1_joint", "leg_left_2_joint", "leg_left_3_joint", "leg_left_4_joint",
+     "leg_left_5_joint", "leg_left_6_joint"},
+    {"leg_right_1_joint", "leg_right_2_joint", "leg_right_3_joint", "leg_right_4_joint",
+     "leg_right_5_joint", "leg_right_6_joint"}};
+
+}  // namespace
+
+LegGeometry LegGeometry::fromRobot(const Robot& robot) {
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter(system);
+  const Robot zero(robot.sharedModel(), matter, /*weld_base=*/true);
+  system.realizeTopology();
+  SimTK::State s = system.getDefaultState();
+  system.realize(s, SimTK::Stage::Position);
+  auto at = [&](const std::string& link) { return toEigen(zero.findLinkTransformInGround(s, link).p()); };
+  LegGeometry g;
+  const char* side_name[2] = {"left", "right"};
+  for (int side = 0; side < 2; ++side) {
+    const std::string leg = std::string("leg_") + side_name[side] + "_";
+    g.p_BH[side] = at(leg + "1_link");
+    g.thigh_m = (at(leg + "4_link") - at(leg + "3_link")).norm();
+    g.shank_m = (at(leg + "5_link") - at(leg + "4_link")).norm();
+    g.ankle_height_m = (at(leg + "6_link") - at(ReemcNames::sole[side])).norm();
+  }
+  return g;
+}
+
+bool solveLegIk(const LegGeometry& leg, int side, const Eigen::Isometry3d& X_WB,
+                const Eigen::Isometry3d& X_WS, Eigen::Matrix<double, 6, 1>& q) {
+  const Eigen::Matrix3d& R_B = X_WB.linear();
+  const Eigen::Matrix3d& R_F = X_WS.linear();
+  const Eigen::Vector3d p_hip = X_WB * leg.p_BH[side];
+  const Eigen::Vector3d p_ankle = X_WS * Eigen::Vector3d(0, 0, leg.ankle_height_m);
+  const Eigen::Vector3d r = R_F.transpose() * (p_hip - p_ankle);  // ankle -> hip, foot frame
+  const double A = leg.thigh_m, B = leg.shank_m, C = r.norm();
+  double c = (C * C - A * A - B * B) / (2 * A * B);
+  const bool reachable = c <= 1.0 && c >= -1.0;
+  c = std::clamp(c, -1.0, 1.0);
+  const double knee = std::acos(c);
+  const double alpha = std::asin(std::clamp(A * std::sin(knee) / C, -1.0, 1.0));
+  const double ankle_pitch =
+      -std::atan2(r.x(), std::copysign(std::hypot(r.y(), r.z()), r.z())) - alpha;
+  const double ankle_roll = std::atan2(r.y(), r.z());
+  const Eigen::Matrix3d R =
+      R_B.transpose() * R_F * rotX(ankle_roll).transpose() * rotY(knee + ankle_pitch).transpose();
+  const double yaw = std::atan2(-R(0, 1), R(1, 1));
+  const double roll = std::atan2(R(2, 1), -R(0, 1) * std::sin(yaw) + R(1, 1) * std::cos(yaw));
+  const double pitch = std::atan2(-R(2, 0), R(2, 2));
+  q << yaw, roll, pitch, knee, ankle_pitch, ankle_roll;
+  return reachable;
+}
+
+namespace {
+
+Eigen::Vector3d startCom(const Robot& robot, const SimTK::State& s) {
+  return toEigen(robot.matter().calcSystemMassCenterLocationInGround(s));
+}
+
+WalkingParams withComHeight(WalkingParams p, const Robot& robot, const SimTK::State& s) {
+  p.preview.com_height_m = startCom(robot, s).z();  // the model's own COM height, over the ground
+  return p;
+}
+
+}  // namespace
+
+WalkingController::WalkingController(const Robot& robot, FootstepPlan plan, WalkingParams params,
+                                     const SimTK::State& s)
+    : robot_(robot),
+      plan_(std::move(plan)),
+      params_(withComHeight(std::move(params), robot, s)),
+      leg_(LegGeometry::fromRobot(robot)),
+      gains_(calcPreviewGains(params_.preview)),
+      axes_{PreviewAxis(params_.preview, gains_, startCom(robot, s).x()),
+            PreviewAxis(params_.preview, gains_, startCom(robot, s).y())} {
+  for (int side = 0; side < 2; ++side)
+    for (int j = 0; j < 6; ++j) leg_index_[6 * side + j] = robot.jointIndex(kLegJoints[side][j]);
+  const std::vector<double> q = robot.getJointPositions(s);
+  for (int i = 0; i < 12; ++i) q_target_[i] = q[leg_index_[i]];
+  q_target_prev_ = q_target_;
+  t_next_update_ = t_last_update_ = s.getTime();
+}
+
+Eigen::Vector2d WalkingController::calcMeasuredZmp(const Robot& robot, const SimTK::State& s,
+                                                   const RobotSensors& sensors, double min_force,
+                                                   std::array<double, 2>& fz) {
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  double total = 0;
+  for (int side = 0; side < 2; ++side) {
+    const SimTK::SpatialVec& w = sensors.ankle[side].external_S;  // about the sole origin, in S
+    fz[side] = w[1][2];
+    if (fz[side] < min_force) continue;
+    // The sole frame lies in the contact plane, so the CoP is (-tau_y, tau_x) / f_z there.
+    const SimTK::Vec3 cop_S(-w[0][1] / fz[side], w[0][0] / fz[side], 0);
+    const SimTK::Vec3 cop_W = robot.findLinkTransformInGround(s, ReemcNames::sole[side]) * cop_S;
+    sum += fz[side] * Eigen::Vector2d(cop_W[0], cop_W[1]);
+    total += fz[side];
+  }
+  return total > 0 ? Eigen::Vector2d(sum / total) : Eigen::Vector2d::Constant(std::nan(""));
+}
+
+Eigen::Isometry3d WalkingController::footTarget(int side, double t) const {
+  const Foot foot = side == 0 ? Foot::Left : Foot::Right;
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  const PlannedStep* step = plan_.stepAt(t);
+  if (step && step->foot == foot && t >= step->t_liftoff) {
+    X.translation() = plan_.swingPosition(*step, t);
+    X.linear() = rotZ(plan_.swingYaw(*step, t));
+    return X;
+  }
+  const FootPose pose = plan_.footAt(foot, t);
+  X.translation() = Eigen::Vector3d(pose.p.x(), pose.p.y(), 0);
+  X.linear() = rotZ(pose.yaw) * rotY(ankle_offset_[side].x()) * rotX(ankle_offset_[side].y());
+  return X;
+}
+
+void WalkingController::replan(const SimTK::State& s, const RobotSensors& sensors) {
+  const double t = s.getTime();
+  const double T = params_.preview.period_s;
+  const StabilizerParams& st = params_.stabilizer;
+  const auto& matter = robot_.matter();
+  const Eigen::Vector3d com = toEigen(matter.calcSystemMassCenterLocationInGround(s));
+  const Eigen::Isometry3d X_WB = toEigen(robot_.findLinkTransformInGround(s, ReemcNames::base));
+  com_offset_B_ = X_WB.linear().transpose() * (com - X_WB.translation());
+
+  std::array<double, 2> fz{0, 0};
+  const Eigen::Vector2d zmp_m = calcMeasuredZmp(robot_, s, sensors, st.min_contact_force_N, fz);
+
+  // Preview on the (offset-compensated) reference.
+  const int n = params_.preview.preview_steps;
+  std::array<std::vector<double>, 2> future{std::vector<double>(n), std::vector<double>(n)};
+  for (int j = 0; j < n; ++j) {
+    const Eigen::Vector2d p = plan_.zmpReference(t + (j + 1) * T) - zmp_offset_;
+    future[0][j] = p.x();
+    future[1][j] = p.y();
+  }
+  const Eigen::Vector2d p_now = plan_.zmpReference(t);
+  const Eigen::Vector2d model_zmp(axes_[0].zmp(), axes_[1].zmp());
+  for (int a = 0; a < 2; ++a) axes_[a].step(p_now[a] - zmp_offset_[a], future[a]);
+  Eigen::Vector2d com_cmd(axes_[0].state()[0], axes_[1].state()[0]);
+  status_.com_ref = com_cmd;
+
+  const bool in_contact = fz[0] >= st.min_contact_force_N || fz[1] >= st.min_contact_force_N;
+  if (st.enabled && in_contact) {
+    // 1. ZMP offset: what the partner's pull or model error adds to the ZMP, fed back through
+    //    the preview reference so the planned COM leans against it.
+    const Eigen::Vector2d error = zmp_m - model_zmp;
+    zmp_offset_ += (T / st.zmp_offset_time_constant_s) * (error - zmp_offset_);
+    for (int a = 0; a < 2; ++a)
+      zmp_offset_[a] = std::clamp(zmp_offset_[a], -st.max_zmp_offset_m, st.max_zmp_offset_m);
+    // 2. Tilt: the whole robot rotating about its feet moves the COM by phi x (0, 0, z_c);
+    //    command it back (ankle strategy).
+    const Eigen::Vector3d z_B = X_WB.linear().col(2);
+    const Eigen::Vector2d tilt_shift(z_B.x() * comHeight(), z_B.y() * comHeight());
+    Eigen::Vector2d correction = -st.tilt_gain * tilt_shift;
+    for (int a = 0; a < 2; ++a)
+      correction[a] = std::clamp(correction[a], -st.max_tilt_correction_m, st.max_tilt_correction_m);
+    com_cmd += correction;
+    // 3. Foot damping control (Kajita 2010, eq. 14): rotate each loaded foot so its CoP goes to
+    //    its ZMP point; d(theta)/dt = (tau_d - tau)/D - theta/T_d.
+    for (int side = 0; side < 2; ++side) {
+      const double f = fz[side];
+      Eigen::Vector2d rate = -ankle_offset_[side] / st.ankle_time_constant_s;
+      if (f >= st.min_contact_force_N) {
+        const SimTK::SpatialVec& w = sensors.ankle[side].external_S;
+        const Eigen::Vector2d cop(-w[0][1] / f, w[0][0] / f);  // sole frame
+        const double outward = side == 0 ? 1.0 : -1.0;
+        const Eigen::Vector2d target(plan_.gait().zmp_forward_m, outward * plan_.gait().zmp_outward_m);
+        const bool single = fz[1 - side] < st.min_contact_force_N;
+        if (single) {
+          // pitch: CoP ahead of target -> toes up (negative rotation about y)
+          rate.x() += -f * (cop.x() - target.x()) / st.ankle_damping_N_m_s_per_rad;
+          // roll: CoP left of target -> raise the left edge (positive rotation about x)
+          rate.y() += f * (cop.y() - target.y()) / st.ankle_damping_N_m_s_per_rad;
+        }
+      }
+      ankle_offset_[side] += T * rate;
+      for (int a = 0; a < 2; ++a)
+        ankle_offset_[side][a] =
+            std::clamp(ankle_offset_[side][a], -st.max_ankle_offset_rad, st.max_ankle_offset_rad);
+    }
+  }
+
+  // Pelvis: upright, yaw between the feet, placed so the whole-body COM lands on com_cmd.
+  const double yaw = 0.5 * (plan_.footAt(Foot::Left, t).yaw + plan_.footAt(Foot::Right, t).yaw);
+  Eigen::Isometry3d X_WB_cmd = Eigen::Isometry3d::Identity();
+  X_WB_cmd.linear() = rotZ(yaw);
+  const Eigen::Vector3d offset_W = X_WB_cmd.linear() * com_offset_B_;
+  X_WB_cmd.translation() =
+      Eigen::Vector3d(com_cmd.x() - offset_W.x(), com_cmd.y() - offset_W.y(), params_.pelvis_height_m);
+
+  status_.ik_ok = true;
+  q_target_prev_ = q_target_;
+  for (int side = 0; side < 2; ++side) {
+    Eigen::Matrix<double, 6, 1> q;
+    status_.ik_ok &= solveLegIk(leg_, side, X_WB_cmd, footTarget(side, t + T), q);
+    q_target_.segment<6>(6 * side) = q;
+  }
+  status_.t = t;
+  status_.zmp_ref = p_now;
+  status_.zmp_model = model_zmp;
+  status_.zmp_measured = zmp_m;
+  status_.zmp_offset = zmp_offset_;
+  status_.com_measured = com.head<2>();
+  status_.ankle_offset = ankle_offset_;
+  status_.contact_force_N = fz;
+}
+
+void WalkingController::update(const SimTK::State& s, const RobotSensors& sensors,
+                               std::vector<double>& q_c, std::vector<double>& qdot_c) {
+  const double t = s.getTime();
+  const double T = params_.preview.period_s;
+  if (t + 1e-9 >= t_next_update_) {
+    replan(s, sensors);
+    t_last_update_ = t;
+    t_next_update_ = t_last_update_ + T;
+  }
+  // Between updates, ramp from the previous target to the new one over one period.
+  const double a = std::clamp((t - t_last_update_) / T, 0.0, 1.0);
+  for (int i = 0; i < 12; ++i) {
+    q_c[leg_index_[i]] = q_target_prev_[i] + a * (q_target_[i] - q_target_prev_[i]);
+    qdot_c[leg_index_[i]] = (q_target_[i] - q_target_prev_[i]) / T;
+  }
+}
+
+}  // namespace duet::robot
