@@ -145,6 +145,52 @@ Eigen::Isometry3d WalkingController::footTarget(int side, double t) const {
   return X;
 }
 
+void WalkingController::updateHandShift(const SimTK::State& s, const RobotSensors& sensors,
+                                        const Eigen::Vector2d& p_ref, double normal_force) {
+  const StabilizerParams& st = params_.stabilizer;
+  SimTK::Vec3 moment(0);
+  double f_up = 0;
+  const SimTK::Vec3 p(p_ref.x(), p_ref.y(), 0);
+  for (int side = 0; side < 2; ++side) {
+    const SimTK::Transform X_WS = robot_.findLinkTransformInGround(s, ReemcNames::wrist_ft[side]);
+    const SimTK::Vec3 f = X_WS.R() * sensors.wrist[side].external_S[1];
+    const SimTK::Vec3 m = X_WS.R() * sensors.wrist[side].external_S[0];
+    moment += m + (X_WS.p() - p) % f;
+    f_up += f[2];
+  }
+  const double N = std::max(normal_force, 0.5 * (normal_force + f_up));
+  Eigen::Vector2d shift = Eigen::Vector2d::Zero();
+  if (N > st.min_contact_force_N) shift = Eigen::Vector2d(moment[1], -moment[0]) / N;
+  const double a = params_.preview.period_s / st.hand_wrench_time_constant_s;
+  hand_shift_ += a * (shift - hand_shift_);
+  for (int k = 0; k < 2; ++k)
+    hand_shift_[k] = std::clamp(hand_shift_[k], -st.max_hand_wrench_shift_m, st.max_hand_wrench_shift_m);
+}
+
+void WalkingController::updateAnkleDamping(const RobotSensors& sensors,
+                                           const std::array<double, 2>& fz, double T) {
+  const StabilizerParams& st = params_.stabilizer;
+  for (int side = 0; side < 2; ++side) {
+    const double f = fz[side];
+    Eigen::Vector2d rate = -ankle_offset_[side] / st.ankle_time_constant_s;
+    const bool single = fz[1 - side] < st.min_contact_force_N;
+    if (f >= st.min_contact_force_N && single) {
+      const SimTK::SpatialVec& w = sensors.ankle[side].external_S;
+      const Eigen::Vector2d cop(-w[0][1] / f, w[0][0] / f);  // sole frame
+      const double outward = side == 0 ? 1.0 : -1.0;
+      const Eigen::Vector2d target(plan_.gait().zmp_forward_m, outward * plan_.gait().zmp_outward_m);
+      // pitch: CoP ahead of its target -> toes up (negative rotation about y);
+      // roll: CoP left of its target -> raise the left edge (positive rotation about x).
+      rate.x() += -f * (cop.x() - target.x()) / st.ankle_damping_N_m_s_per_rad;
+      rate.y() += f * (cop.y() - target.y()) / st.ankle_damping_N_m_s_per_rad;
+    }
+    ankle_offset_[side] += T * rate;
+    for (int a = 0; a < 2; ++a)
+      ankle_offset_[side][a] =
+          std::clamp(ankle_offset_[side][a], -st.max_ankle_offset_rad, st.max_ankle_offset_rad);
+  }
+}
+
 void WalkingController::replan(const SimTK::State& s, const RobotSensors& sensors) {
   const double t = s.getTime();
   const double T = params_.preview.period_s;
@@ -157,59 +203,36 @@ void WalkingController::replan(const SimTK::State& s, const RobotSensors& sensor
   std::array<double, 2> fz{0, 0};
   const Eigen::Vector2d zmp_m = calcMeasuredZmp(robot_, s, sensors, st.min_contact_force_N, fz);
 
-  // Preview on the (offset-compensated) reference.
+  const bool in_contact = fz[0] >= st.min_contact_force_N || fz[1] >= st.min_contact_force_N;
+  const Eigen::Vector2d p_now = plan_.zmpReference(t);
+  if (st.enabled) updateHandShift(s, sensors, p_now, fz[0] + fz[1]);
+
+  // Preview on the reference, shifted against the partner's wrench.
   const int n = params_.preview.preview_steps;
   std::array<std::vector<double>, 2> future{std::vector<double>(n), std::vector<double>(n)};
   for (int j = 0; j < n; ++j) {
-    const Eigen::Vector2d p = plan_.zmpReference(t + (j + 1) * T) - zmp_offset_;
+    const Eigen::Vector2d p = plan_.zmpReference(t + (j + 1) * T) - hand_shift_;
     future[0][j] = p.x();
     future[1][j] = p.y();
   }
-  const Eigen::Vector2d p_now = plan_.zmpReference(t);
+  for (int a = 0; a < 2; ++a) axes_[a].step(p_now[a] - hand_shift_[a], future[a]);
   const Eigen::Vector2d model_zmp(axes_[0].zmp(), axes_[1].zmp());
-  for (int a = 0; a < 2; ++a) axes_[a].step(p_now[a] - zmp_offset_[a], future[a]);
   Eigen::Vector2d com_cmd(axes_[0].state()[0], axes_[1].state()[0]);
   status_.com_ref = com_cmd;
 
-  const bool in_contact = fz[0] >= st.min_contact_force_N || fz[1] >= st.min_contact_force_N;
   if (st.enabled && in_contact) {
-    // 1. ZMP offset: what the partner's pull or model error adds to the ZMP, fed back through
-    //    the preview reference so the planned COM leans against it.
-    const Eigen::Vector2d error = zmp_m - model_zmp;
-    zmp_offset_ += (T / st.zmp_offset_time_constant_s) * (error - zmp_offset_);
+    // DCM feedback: pull the COM command against the divergent-component error.
+    const double omega = std::sqrt(params_.preview.gravity / comHeight());
+    const Eigen::Vector3d com_vel = toEigen(robot_.matter().calcSystemMassCenterVelocityInGround(s));
+    const Eigen::Vector2d xi = com.head<2>() + com_vel.head<2>() / omega;
+    const Eigen::Vector2d xi_ref(axes_[0].state()[0] + axes_[0].state()[1] / omega,
+                                 axes_[1].state()[0] + axes_[1].state()[1] / omega);
+    status_.dcm_error = xi - xi_ref;
+    Eigen::Vector2d correction = -st.dcm_gain * status_.dcm_error;
     for (int a = 0; a < 2; ++a)
-      zmp_offset_[a] = std::clamp(zmp_offset_[a], -st.max_zmp_offset_m, st.max_zmp_offset_m);
-    // 2. Tilt: the whole robot rotating about its feet moves the COM by phi x (0, 0, z_c);
-    //    command it back (ankle strategy).
-    const Eigen::Vector3d z_B = X_WB.linear().col(2);
-    const Eigen::Vector2d tilt_shift(z_B.x() * comHeight(), z_B.y() * comHeight());
-    Eigen::Vector2d correction = -st.tilt_gain * tilt_shift;
-    for (int a = 0; a < 2; ++a)
-      correction[a] = std::clamp(correction[a], -st.max_tilt_correction_m, st.max_tilt_correction_m);
+      correction[a] = std::clamp(correction[a], -st.max_dcm_correction_m, st.max_dcm_correction_m);
     com_cmd += correction;
-    // 3. Foot damping control (Kajita 2010, eq. 14): rotate each loaded foot so its CoP goes to
-    //    its ZMP point; d(theta)/dt = (tau_d - tau)/D - theta/T_d.
-    for (int side = 0; side < 2; ++side) {
-      const double f = fz[side];
-      Eigen::Vector2d rate = -ankle_offset_[side] / st.ankle_time_constant_s;
-      if (f >= st.min_contact_force_N) {
-        const SimTK::SpatialVec& w = sensors.ankle[side].external_S;
-        const Eigen::Vector2d cop(-w[0][1] / f, w[0][0] / f);  // sole frame
-        const double outward = side == 0 ? 1.0 : -1.0;
-        const Eigen::Vector2d target(plan_.gait().zmp_forward_m, outward * plan_.gait().zmp_outward_m);
-        const bool single = fz[1 - side] < st.min_contact_force_N;
-        if (single) {
-          // pitch: CoP ahead of target -> toes up (negative rotation about y)
-          rate.x() += -f * (cop.x() - target.x()) / st.ankle_damping_N_m_s_per_rad;
-          // roll: CoP left of target -> raise the left edge (positive rotation about x)
-          rate.y() += f * (cop.y() - target.y()) / st.ankle_damping_N_m_s_per_rad;
-        }
-      }
-      ankle_offset_[side] += T * rate;
-      for (int a = 0; a < 2; ++a)
-        ankle_offset_[side][a] =
-            std::clamp(ankle_offset_[side][a], -st.max_ankle_offset_rad, st.max_ankle_offset_rad);
-    }
+    updateAnkleDamping(sensors, fz, T);
   }
 
   // Pelvis: upright, yaw between the feet, placed so the whole-body COM lands on com_cmd.
@@ -231,7 +254,7 @@ void WalkingController::replan(const SimTK::State& s, const RobotSensors& sensor
   status_.zmp_ref = p_now;
   status_.zmp_model = model_zmp;
   status_.zmp_measured = zmp_m;
-  status_.zmp_offset = zmp_offset_;
+  status_.hand_shift = hand_shift_;
   status_.com_measured = com.head<2>();
   status_.ankle_offset = ankle_offset_;
   status_.contact_force_N = fz;

@@ -1,7 +1,7 @@
 #pragma once
 // The walking controller: footstep plan -> ZMP reference -> preview-controlled COM -> pelvis
 // and foot poses -> analytic leg IK -> 12 leg joint commands, with a stabilizer in the loop
-// (ZMP-offset compensation, COM tilt feedback and foot damping control after Kajita 2010).
+// (hand-wrench compensation, DCM feedback and foot damping control after Kajita 2010).
 // Runs at the walking period (5 ms, PAL's delta_T) inside the 1 kHz control tick.
 
 #include <Eigen/Geometry>
@@ -35,13 +35,18 @@ bool solveLegIk(const LegGeometry& leg, int side, const Eigen::Isometry3d& X_WB,
 
 struct StabilizerParams {
   bool enabled = true;
-  double zmp_offset_time_constant_s = 0.4;  ///< low-pass of (measured - model) ZMP
-  double max_zmp_offset_m = 0.05;           ///< clamp of that offset
-  double tilt_gain = 1.0;                   ///< COM command correction per m of COM tilt error
-  double max_tilt_correction_m = 0.04;
+  /// Hand-wrench compensation: the partner's wrench measured by the wrist F/T shifts the ZMP by
+  /// (M_y, -M_x) / N (moment about the reference ZMP, N the ground's normal force); the preview
+  /// plans on a reference shifted the other way, so the COM leans into the pull.
+  double hand_wrench_time_constant_s = 1.0;   ///< low-pass of that shift
+  double max_hand_wrench_shift_m = 0.06;      ///< clamp
+  /// DCM feedback on the COM command: c_cmd = c_ref - k (xi - xi_ref), xi = c + cdot / omega.
+  double dcm_gain = 0.2;
+  double max_dcm_correction_m = 0.03;
+  /// Foot damping control (Kajita 2010 eq. 14): d(theta)/dt = (tau_d - tau)/D - theta/T.
   double ankle_damping_N_m_s_per_rad = 100;  ///< D, hrpsys eefm_rot_damping_gain
   double ankle_time_constant_s = 1.5;        ///< T, hrpsys eefm_rot_time_const
-  double max_ankle_offset_rad = 0.1745;      ///< 10 deg, hrpsys limit
+  double max_ankle_offset_rad = 0.0;      ///< 10 deg, hrpsys limit
   double min_contact_force_N = 20;           ///< below this a foot is not in contact
 };
 
@@ -59,7 +64,8 @@ struct WalkingStatus {
   Eigen::Vector2d zmp_ref = Eigen::Vector2d::Zero();     ///< plan's reference
   Eigen::Vector2d zmp_model = Eigen::Vector2d::Zero();   ///< preview model's ZMP
   Eigen::Vector2d zmp_measured = Eigen::Vector2d::Zero();  ///< from the ankle F/T sensors
-  Eigen::Vector2d zmp_offset = Eigen::Vector2d::Zero();    ///< stabilizer's estimate
+  Eigen::Vector2d hand_shift = Eigen::Vector2d::Zero();    ///< hand-wrench ZMP shift
+  Eigen::Vector2d dcm_error = Eigen::Vector2d::Zero();
   Eigen::Vector2d com_ref = Eigen::Vector2d::Zero();
   Eigen::Vector2d com_measured = Eigen::Vector2d::Zero();
   std::array<Eigen::Vector2d, 2> ankle_offset{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
@@ -92,6 +98,9 @@ class WalkingController {
 
  private:
   void replan(const SimTK::State& s, const RobotSensors& sensors);
+  void updateHandShift(const SimTK::State& s, const RobotSensors& sensors,
+                       const Eigen::Vector2d& p_ref, double normal_force);
+  void updateAnkleDamping(const RobotSensors& sensors, const std::array<double, 2>& fz, double T);
   Eigen::Isometry3d footTarget(int side, double t) const;
 
   const Robot& robot_;
@@ -103,7 +112,7 @@ class WalkingController {
   std::array<int, 12> leg_index_{};  ///< encoder indices of the 12 leg joints (left 6, right 6)
   Eigen::Matrix<double, 12, 1> q_target_prev_, q_target_;
   double t_next_update_ = 0, t_last_update_ = 0;
-  Eigen::Vector2d zmp_offset_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d hand_shift_ = Eigen::Vector2d::Zero();
   std::array<Eigen::Vector2d, 2> ankle_offset_{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
   Eigen::Vector3d com_offset_B_ = Eigen::Vector3d::Zero();  ///< whole-body COM from the pelvis
   WalkingStatus status_;
