@@ -82,8 +82,8 @@ int runStand(const ModelOptions& o, double duration) {
 
 double relativeChange(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-12); }
 
-int runBench(const ModelOptions& o, double duration) {
-  const auto b = duet::experiments::runBench(loadModel(o), duration);
+int runBench(const ModelOptions& o, double duration, double walk_duration) {
+  const auto b = duet::experiments::runBench(loadModel(o), duration, walk_duration);
   const auto& s = b.standing;
   const auto& f = b.standing_fine;
   std::cout << "forward dynamics (robot + ground contact)  " << b.forward_dynamics_us << " us\n"
@@ -99,6 +99,21 @@ int runBench(const ModelOptions& o, double duration) {
             << "  change of ankle Fz sum                   " << 100 * relativeChange(s.ankle_fz_sum_N, f.ankle_fz_sum_N) << " %\n"
             << "  change of base end position              " << (s.base_end_m - f.base_end_m).norm() * 1e3 << " mm\n"
             << "  change of IMU specific force             " << 100 * relativeChange(s.imu_specific_force_m_s2, f.imu_specific_force_m_s2) << " %\n";
+  if (walk_duration > 0) {
+    const auto& w = b.walk;
+    const auto& wf = b.walk_fine;
+    std::cout << "box step " << walk_duration << " s, robot alone, 1 kHz control, step 1 ms\n"
+              << "  real-time factor                         " << w.real_time_factor << "x ("
+              << w.duration_s << " s simulated with the holds)\n"
+              << "  steps, max landing error                 " << w.robot_steps << ", "
+              << w.max_landing_error_m * 1e3 << " mm / " << w.max_landing_yaw_error_rad * 180 / SimTK::Pi << " deg\n"
+              << "  ZMP in support                           " << 100 * w.zmp_in_support_fraction << " %\n"
+              << "same with a 10x smaller step (0.1 ms)\n"
+              << "  real-time factor                         " << wf.real_time_factor << "x\n"
+              << "  max landing error                        " << wf.max_landing_error_m * 1e3 << " mm / "
+              << wf.max_landing_yaw_error_rad * 180 / SimTK::Pi << " deg\n"
+              << "  ZMP in support                           " << 100 * wf.zmp_in_support_fraction << " %\n";
+  }
   return 0;
 }
 
@@ -107,9 +122,10 @@ struct WalkOptions {
   std::string out;
   std::string stabilizer = "on";
   std::string footsteps;
-  double step_time = 1.0;
-  double double_support = 0.3;
-  double pelvis_height = 0.80;
+  // Defaults come from the parameter structs (one place for each).
+  double step_time = duet::robot::GaitParams{}.step_s;
+  double double_support = duet::robot::GaitParams{}.double_support_s;
+  double pelvis_height = duet::robot::WalkingParams{}.pelvis_height_m;
   std::vector<double> hand_force;  ///< fx fy fz on each hand, N, world
   std::vector<double> push;        ///< fx fy fz t duration on the pelvis
   double torso_yaw_amplitude = 0, elbow_amplitude = 0;
@@ -241,6 +257,8 @@ int main(int argc, char** argv) {
   double bench_duration = 10.0;
   bench->add_option("--duration", bench_duration, "simulated seconds of standing")
       ->capture_default_str();
+  double bench_walk = 30.0;
+  bench->add_option("--walk", bench_walk, "seconds of box step (0 skips walking)")->capture_default_str();
 
   try {
     app.parse(argc, argv);
@@ -255,7 +273,7 @@ int main(int argc, char** argv) {
   try {
     if (*model) return runModel(model_options, as_json);
     if (*stand) return runStand(model_options, duration);
-    if (*bench) return runBench(model_options, bench_duration);
+    if (*bench) return runBench(model_options, bench_duration, bench_walk);
     if (*walk) return runWalk(model_options, walk_options);
   } catch (const duet::InputError& e) {
     std::cerr << "duet: " << e.what() << "\n";

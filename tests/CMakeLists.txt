@@ -25,6 +25,7 @@ add_dependencies(test_bad_input duet)
 duet_test(test_footsteps)
 duet_test(test_preview_control)
 duet_test(test_leg_ik)
+duet_test(test_walking)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/helper_tests.cmake OPTIONAL)
 

@@ -144,7 +144,8 @@ TEST(BoxStepPlan, FeetNeverCrossAndClosingStepsKeepSpacing) {
 }
 
 TEST(FootstepPlan, Timing) {
-  GaitParams g;  // 1 step/s, 0.2 s double support, 1.6 s holds
+  GaitParams g;  // 1 step/s, 1.6 s holds
+  g.double_support_s = 0.2;
   const FootstepPlan plan = FootstepPlan::boxStep(7, 0.075, g);
   for (const PlannedStep& s : plan.steps()) {
     const double k = s.index;

@@ -15,7 +15,8 @@ double timeMicroseconds(int repetitions, F&& f) {
 
 }  // namespace
 
-BenchResult runBench(std::shared_ptr<const robot::RobotModel> model, double duration_s) {
+BenchResult runBench(std::shared_ptr<const robot::RobotModel> model, double duration_s,
+                     double walk_s) {
   BenchResult b;
   coupling::CoSimulation sim(model);
   sim.placeStanding(standingPosture());
@@ -41,6 +42,13 @@ BenchResult runBench(std::shared_ptr<const robot::RobotModel> model, double dura
   b.standing = runStanding(model, p);
   p.sim.substeps = 10;
   b.standing_fine = runStanding(model, p);
+  if (walk_s > 0) {
+    WalkParams w;
+    w.duration_s = walk_s;
+    b.walk = runWalk(model, w);
+    w.sim.substeps = 10;
+    b.walk_fine = runWalk(model, w);
+  }
   return b;
 }
 

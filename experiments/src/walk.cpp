@@ -134,7 +134,12 @@ class WalkRecorder {
     std::array<double, 2> fz{};
     const Eigen::Vector2d zmp =
         robot::WalkingController::calcMeasuredZmp(robot, s, sensors, threshold, fz);
-    for (int side = 0; side < 2; ++side) trackFoot(side, fz[side] >= threshold, t);
+    // Contact with hysteresis: a freshly landed foot carries little load until the next double
+    // support, so a single threshold chatters. Touch-down above 30 N, lift-off below 5 N.
+    for (int side = 0; side < 2; ++side) {
+      const bool contact = in_contact_[side] ? fz[side] >= kLiftoffN : fz[side] >= kLandingN;
+      trackFoot(side, contact, t);
+    }
     checkLandings(t);
     if (!sample) return;
     std::vector<Point> corners;
@@ -214,6 +219,7 @@ class WalkRecorder {
     }
   }
 
+  static constexpr double kLandingN = 30, kLiftoffN = 5;
   const coupling::CoSimulation& sim_;
   const robot::WalkingController& wc_;
   const WalkParams& p_;

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "duet/experiments/standing.h"
+#include "duet/experiments/walk.h"
 
 namespace duet::experiments {
 
@@ -12,8 +13,12 @@ struct BenchResult {
   double sensor_read_us = 0;        ///< one full sensor read (encoders, IMU, 4 F/T)
   StandingResult standing;          ///< 10 s at 1 kHz control, sensors read every tick
   StandingResult standing_fine;     ///< the same with a 10x smaller integration step
+  WalkResult walk;                  ///< the 30-s robot-only box step
+  WalkResult walk_fine;             ///< the same with a 10x smaller integration step
 };
 
-BenchResult runBench(std::shared_ptr<const robot::RobotModel> model, double duration_s = 10.0);
+/// `walk_s` <= 0 skips the walking figures.
+BenchResult runBench(std::shared_ptr<const robot::RobotModel> model, double duration_s = 10.0,
+                     double walk_s = 30.0);
 
 }  // namespace duet::experiments

@@ -46,7 +46,7 @@ struct StabilizerParams {
   /// Foot damping control (Kajita 2010 eq. 14): d(theta)/dt = (tau_d - tau)/D - theta/T.
   double ankle_damping_N_m_s_per_rad = 100;  ///< D, hrpsys eefm_rot_damping_gain
   double ankle_time_constant_s = 1.5;        ///< T, hrpsys eefm_rot_time_const
-  double max_ankle_offset_rad = 0.0;      ///< 10 deg, hrpsys limit
+  double max_ankle_offset_rad = 0.0;  ///< off (hrpsys: 10 deg); see docs/parameters.md
   double min_contact_force_N = 20;           ///< below this a foot is not in contact
 };
 

@@ -1,0 +1,152 @@
+// The walking issue's acceptance on the full contact simulation: the 30-s box step, robustness
+// to hand forces and a pelvis push, upper-body disturbance, step convergence, determinism and
+// infeasible plans.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+
+#include "duet/experiments/walk.h"
+#include "duet/input_error.h"
+
+namespace {
+
+using duet::experiments::runWalk;
+using duet::experiments::TimedForce;
+using duet::experiments::WalkParams;
+using duet::experiments::WalkResult;
+using duet::robot::ReemcNames;
+
+std::shared_ptr<const duet::robot::RobotModel> model() {
+  static auto m = duet::robot::RobotModel::load(duet::robot::defaultRobotUrdf());
+  return m;
+}
+
+const double kDeg = SimTK::Pi / 180;
+
+/// The walking criteria.
+void expectGoodWalk(const WalkResult& r, int steps) {
+  EXPECT_FALSE(r.fell);
+  EXPECT_EQ(r.robot_steps, steps);
+  EXPECT_LE(r.max_landing_error_m, 0.01);
+  EXPECT_LE(r.max_landing_yaw_error_rad, 2 * kDeg);
+  EXPECT_GE(r.zmp_in_support_fraction, 0.99);
+  EXPECT_LE(r.max_trunk_tilt_rad, 3 * kDeg);
+  EXPECT_LE(r.max_stance_slide_m, 0.005);
+}
+
+const WalkResult& thirtySeconds() {
+  static const WalkResult r = runWalk(model(), WalkParams{});
+  return r;
+}
+
+TEST(Walking, ThirtySecondsOfBoxStep) {
+  expectGoodWalk(thirtySeconds(), 30);
+  // Every step has its lift-off and landing events (a diagonal or side step's foot can bounce
+  // once after touch-down, which adds a pair), and contacts alternate.
+  int liftoffs = 0, landings = 0;
+  for (const auto& e : thirtySeconds().events) {
+    liftoffs += e.kind == "liftoff";
+    landings += e.kind == "landing";
+  }
+  EXPECT_GE(liftoffs, 30);
+  EXPECT_EQ(liftoffs, landings);
+}
+
+TEST(Walking, IsDeterministic) {
+  WalkParams p;
+  p.duration_s = 3;
+  const WalkResult a = runWalk(model(), p), b = runWalk(model(), p);
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  EXPECT_EQ(a.samples.back(), b.samples.back());
+  EXPECT_EQ(a.max_landing_error_m, b.max_landing_error_m);
+}
+
+WalkParams withHandForce(const SimTK::Vec3& f) {
+  WalkParams p;
+  for (const char* hand : ReemcNames::hand) p.forces.push_back({hand, SimTK::Vec3(0.13, 0.02, 0), f});
+  return p;
+}
+
+TEST(WalkingRobustness, TwentyNewtonsOnEachHand) {
+  for (const SimTK::Vec3& f : {SimTK::Vec3(20, 0, 0), SimTK::Vec3(-20, 0, 0), SimTK::Vec3(0, 20, 0),
+                              SimTK::Vec3(0, -20, 0)}) {
+    const WalkResult r = runWalk(model(), withHandForce(f));
+    EXPECT_FALSE(r.fell) << "hand force " << f;
+    EXPECT_EQ(r.robot_steps, 30) << "hand force " << f;
+  }
+}
+
+TEST(WalkingRobustness, StabilizerMattersForASidewaysPull) {
+  // The hand-wrench compensation leans the COM into the partner's pull; without it a 2 x 20 N
+  // sideways pull tips the robot over its stance foot's edge.
+  WalkParams on = withHandForce(SimTK::Vec3(0, 20, 0)), off = on;
+  off.walking.stabilizer.enabled = false;
+  on.duration_s = off.duration_s = 10;
+  const WalkResult r_on = runWalk(model(), on), r_off = runWalk(model(), off);
+  EXPECT_FALSE(r_on.fell);
+  EXPECT_TRUE(r_off.fell);
+}
+
+TEST(WalkingRobustness, PelvisPush) {
+  for (const SimTK::Vec3& f : {SimTK::Vec3(40, 0, 0), SimTK::Vec3(-40, 0, 0), SimTK::Vec3(0, 40, 0)}) {
+    WalkParams p;
+    p.forces.push_back({ReemcNames::base, SimTK::Vec3(0), f, 5.0, 5.2});
+    const WalkResult r = runWalk(model(), p);
+    EXPECT_FALSE(r.fell) << "push " << f;
+    EXPECT_EQ(r.robot_steps, 30);
+  }
+}
+
+TEST(WalkingRobustness, UpperBodyDisturbance) {
+  // Torso yaw +-0.1 rad and each hand +-5 cm (elbow +-0.21 rad on the 0.238 m forearm).
+  WalkParams p;
+  p.torso_yaw_amplitude_rad = 0.1;
+  p.elbow_amplitude_rad = 0.05 / 0.238;
+  expectGoodWalk(runWalk(model(), p), 30);
+}
+
+TEST(Walking, ResultsHoldWithATenTimesSmallerStep) {
+  WalkParams coarse, fine;
+  coarse.duration_s = fine.duration_s = 6;
+  fine.sim.substeps = 10;
+  const WalkResult a = runWalk(model(), coarse), b = runWalk(model(), fine);
+  // Landing errors are sub-millimetre: compare absolutely, 0.1 mm, and the ZMP fraction to 2%.
+  EXPECT_NEAR(a.max_landing_error_m, b.max_landing_error_m, 1e-4);
+  EXPECT_NEAR(a.zmp_in_support_fraction, b.zmp_in_support_fraction, 0.02);
+  EXPECT_NEAR(a.max_trunk_tilt_rad, b.max_trunk_tilt_rad, 0.02 * b.max_trunk_tilt_rad + 1e-4);
+}
+
+TEST(WalkingBadInput, InfeasiblePlansAreRejectedBeforeSimulating) {
+  using duet::robot::Foot;
+  WalkParams p;
+  p.footsteps = {{Foot::Left, 0.5, 0, 0}};
+  EXPECT_THROW(runWalk(model(), p), duet::InputError);
+  p.footsteps = {{Foot::Left, 0, -0.2, 0}};  // left foot across the right
+  EXPECT_THROW(runWalk(model(), p), duet::InputError);
+  WalkParams q;
+  q.walking.gait.step_s = 0.2;
+  EXPECT_THROW(runWalk(model(), q), duet::InputError);
+}
+
+TEST(WalkingBadInput, CliExitsTwo) {
+  const std::string dir = ::testing::TempDir() + "duet_walk_bad";
+  const std::string steps = dir + "_steps.yaml";
+  std::ofstream(steps) << "- {foot: left, dx: 0.5, dy: 0}\n";
+  const std::string cmd = std::string(DUET_CLI) + " walk --duration 2 --out " + dir +
+                          " --footsteps " + steps + " > /dev/null 2> " + dir + ".err";
+  const int status = std::system(cmd.c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  std::ifstream err(dir + ".err");
+  std::string line, extra;
+  std::getline(err, line);
+  EXPECT_NE(line.find("step 1"), std::string::npos) << line;
+  EXPECT_FALSE(std::getline(err, extra));  // one line
+  EXPECT_FALSE(std::ifstream(dir + "/summary.json").good());  // no partial output
+  const std::string slow = std::string(DUET_CLI) + " walk --duration 2 --out " + dir +
+                           " --step-time 0.2 > /dev/null 2>&1";
+  EXPECT_EQ(WEXITSTATUS(std::system(slow.c_str())), 2);
+}
+
+}  // namespace
