@@ -20,14 +20,14 @@ int GroundContact::addBox(SimTK::MobilizedBodyIndex body, const SimTK::Transform
   return int(boxes_.size()) - 1;
 }
 
-Vec3 GroundContact::cornerForce(const SimTK::State& s, const SimTK::MobilizedBody& body,
-                                const Corner& c, Vec2* anchor_out) const {
-  const Vec3 p = body.findStationLocationInGround(s, c.p_B);
+Vec3 GroundContact::cornerForce(const BodyKinematics& k, const Corner& c, Vec2* anchor_out) const {
+  const Vec3 r = k.X_GB.R() * c.p_B;  // corner from the body origin, in Ground
+  const Vec3 p = k.X_GB.p() + r;
   if (p[2] >= 0) {
     if (anchor_out) c.touching_next = false;
     return Vec3(0);
   }
-  const Vec3 v = body.findStationVelocityInGround(s, c.p_B);
+  const Vec3 v = k.V_GB[1] + k.V_GB[0] % r;
   const double depth = -p[2];
   const double fn = std::max(0.0, params_.normal_stiffness_N_per_m * depth -
                                       params_.normal_damping_N_s_per_m * v[2]);
@@ -55,22 +55,28 @@ Vec3 GroundContact::cornerForce(const SimTK::State& s, const SimTK::MobilizedBod
 void GroundContact::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                               SimTK::Vector_<Vec3>&, SimTK::Vector&) const {
   for (const Box& b : boxes_) {
-    const SimTK::MobilizedBody& body = matter_.getMobilizedBody(b.body);
+    // Read the body's pose and velocity once: every cache access costs in Debian's Simbody.
+    const BodyKinematics k = kinematics(s, b);
     for (const Corner& c : b.corners) {
-      const Vec3 f = cornerForce(s, body, c, &c.anchor_next);
-      if (f != Vec3(0)) body.applyForceToBodyPoint(s, c.p_B, f, bodyForces);
+      const Vec3 f = cornerForce(k, c, &c.anchor_next);
+      if (f != Vec3(0)) bodyForces[b.body] += SimTK::SpatialVec((k.X_GB.R() * c.p_B) % f, f);
     }
   }
 }
 
+GroundContact::BodyKinematics GroundContact::kinematics(const SimTK::State& s, const Box& b) const {
+  const SimTK::MobilizedBody& body = matter_.getMobilizedBody(b.body);
+  return BodyKinematics{body.getBodyTransform(s), body.getBodyVelocity(s)};
+}
+
 SimTK::SpatialVec GroundContact::calcBoxWrenchInGround(const SimTK::State& s, int i) const {
   const Box& b = boxes_.at(i);
-  const SimTK::MobilizedBody& body = matter_.getMobilizedBody(b.body);
-  const Vec3 origin = body.findStationLocationInGround(s, b.X_BC.p());
+  const BodyKinematics k = kinematics(s, b);
+  const Vec3 origin = k.X_GB * b.X_BC.p();
   SimTK::SpatialVec w(Vec3(0), Vec3(0));
   for (const Corner& c : b.corners) {
-    const Vec3 f = cornerForce(s, body, c, nullptr);
-    w[0] += (body.findStationLocationInGround(s, c.p_B) - origin) % f;
+    const Vec3 f = cornerForce(k, c, nullptr);
+    w[0] += (k.X_GB * c.p_B - origin) % f;
     w[1] += f;
   }
   return w;

@@ -59,9 +59,13 @@ class GroundContact : public SimTK::Force::Custom::Implementation {
     SimTK::Transform X_BC;
     std::vector<Corner> corners;
   };
+  struct BodyKinematics {
+    SimTK::Transform X_GB;
+    SimTK::SpatialVec V_GB;  ///< [w; v of the body origin], Ground
+  };
+  BodyKinematics kinematics(const SimTK::State& s, const Box& b) const;
   /// Force on one corner (Ground), and the anchor it implies.
-  SimTK::Vec3 cornerForce(const SimTK::State& s, const SimTK::MobilizedBody& body,
-                          const Corner& c, SimTK::Vec2* anchor_out) const;
+  SimTK::Vec3 cornerForce(const BodyKinematics& k, const Corner& c, SimTK::Vec2* anchor_out) const;
 
   const SimTK::SimbodyMatterSubsystem& matter_;
   GroundContactParams params_;
