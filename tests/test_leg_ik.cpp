@@ -31,10 +31,7 @@ TEST(LegIk, RoundTripThroughSimbodyForwardKinematics) {
   EXPECT_NEAR(leg.shank_m, 0.3, 1e-9);
   EXPECT_NEAR(leg.ankle_height_m, 0.117, 1e-9);
 
-  const char* names[2][6] = {{"leg_left_1_joint", "leg_left_2_joint", "leg_left_3_joint",
-                              "leg_left_4_joint", "leg_left_5_joint", "leg_left_6_joint"},
-                             {"leg_right_1_joint", "leg_right_2_joint", "leg_right_3_joint",
-                              "leg_right_4_joint", "leg_right_5_joint", "leg_right_6_joint"}};
+  const auto& names = ReemcNames::leg_joints;
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1, 1);
   double worst_p = 0, worst_R = 0;

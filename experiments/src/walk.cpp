@@ -93,10 +93,6 @@ std::vector<double> initialPosture(const robot::Robot& robot, const WalkParams& 
   const robot::LegGeometry leg = robot::LegGeometry::fromRobot(robot);
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
   X_WB.translation() = Eigen::Vector3d(0, 0, p.walking.pelvis_height_m);
-  const char* names[2][6] = {{"leg_left_1_joint", "leg_left_2_joint", "leg_left_3_joint",
-                              "leg_left_4_joint", "leg_left_5_joint", "leg_left_6_joint"},
-                             {"leg_right_1_joint", "leg_right_2_joint", "leg_right_3_joint",
-                              "leg_right_4_joint", "leg_right_5_joint", "leg_right_6_joint"}};
   for (int side = 0; side < 2; ++side) {
     Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
     X_WS.translation() = Eigen::Vector3d(0, side == 0 ? 0.075 : -0.075, 0);
@@ -104,7 +100,7 @@ std::vector<double> initialPosture(const robot::Robot& robot, const WalkParams& 
     if (!robot::solveLegIk(leg, side, X_WB, X_WS, qs))
       throw InputError("walking.pelvis_height_m: " + std::to_string(p.walking.pelvis_height_m) +
                        " m is out of the legs' reach");
-    for (int j = 0; j < 6; ++j) q[robot.jointIndex(names[side][j])] = qs[j];
+    for (int j = 0; j < 6; ++j) q[robot.jointIndex(ReemcNames::leg_joints[side][j])] = qs[j];
   }
   return q;
 }

@@ -29,12 +29,6 @@ Eigen::Matrix3d rotX(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::Un
 Eigen::Matrix3d rotY(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
 Eigen::Matrix3d rotZ(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
 
-const char* kLegJoints[2][6] = {
-    {"leg_left_1_joint", "leg_left_2_joint", "leg_left_3_joint", "leg_left_4_joint",
-     "leg_left_5_joint", "leg_left_6_joint"},
-    {"leg_right_1_joint", "leg_right_2_joint", "leg_right_3_joint", "leg_right_4_joint",
-     "leg_right_5_joint", "leg_right_6_joint"}};
-
 }  // namespace
 
 LegGeometry LegGeometry::fromRobot(const Robot& robot) {
@@ -105,7 +99,7 @@ WalkingController::WalkingController(const Robot& robot, FootstepPlan plan, Walk
       axes_{PreviewAxis(params_.preview, gains_, startCom(robot, s).x()),
             PreviewAxis(params_.preview, gains_, startCom(robot, s).y())} {
   for (int side = 0; side < 2; ++side)
-    for (int j = 0; j < 6; ++j) leg_index_[6 * side + j] = robot.jointIndex(kLegJoints[side][j]);
+    for (int j = 0; j < 6; ++j) leg_index_[6 * side + j] = robot.jointIndex(ReemcNames::leg_joints[side][j]);
   const std::vector<double> q = robot.getJointPositions(s);
   for (int i = 0; i < 12; ++i) q_target_[i] = q[leg_index_[i]];
   q_target_prev_ = q_target_;

@@ -38,6 +38,12 @@ struct ReemcNames {
   /// Joints whose mobilizer carries each sensor's wrench (as Gazebo's F/T plugin does).
   static constexpr const char* ankle_joint[2] = {"leg_left_6_joint", "leg_right_6_joint"};
   static constexpr const char* wrist_joint[2] = {"arm_left_7_joint", "arm_right_7_joint"};
+  /// Each leg hip yaw, hip roll, hip pitch, knee, ankle pitch, ankle roll (left, right).
+  static constexpr const char* leg_joints[2][6] = {
+      {"leg_left_1_joint", "leg_left_2_joint", "leg_left_3_joint", "leg_left_4_joint",
+       "leg_left_5_joint", "leg_left_6_joint"},
+      {"leg_right_1_joint", "leg_right_2_joint", "leg_right_3_joint", "leg_right_4_joint",
+       "leg_right_5_joint", "leg_right_6_joint"}};
 };
 
 /// The loaded robot description: immutable, cheap to share between runs.
