@@ -5,7 +5,9 @@ add_library(duet_robot
   src/robot.cpp
   src/footsteps.cpp
   src/preview_control.cpp
-  src/walking.cpp)
+  src/upper_body.cpp
+  src/walking.cpp
+  src/upper_body_task.cpp)
 add_library(duet::robot ALIAS duet_robot)
 target_include_directories(duet_robot PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

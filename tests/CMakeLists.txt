@@ -26,6 +26,8 @@ duet_test(test_footsteps)
 duet_test(test_preview_control)
 duet_test(test_leg_ik)
 duet_test(test_walking)
+duet_test(test_upper_body_coupled)
+duet_test(test_upper_body)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/helper_tests.cmake OPTIONAL)
 

@@ -1,0 +1,153 @@
+#pragma once
+// The upper-body controller of method.md §3: per hand, a task-space virtual wrench
+// (admittance + impedance + applied), projected through the hand Jacobians into joint space
+// and integrated into position commands for the 16 torso and arm joints.
+// Pure math (Eigen): the caller supplies measured wrenches, pose errors and Jacobians, all in
+// the base frame (pelvis, base_link: x forward, y left, z up). No Simbody inside.
+
+#include <Eigen/Dense>
+
+#include <array>
+#include <vector>
+
+namespace duet::robot {
+
+/// Wrench [fx fy fz mx my mz] (N, N m) or pose/twist error [x y z rx ry rz] (m, rad; m/s, rad/s).
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+/// Torso yaw, torso pitch, 7 left-arm joints, 7 right-arm joints (upperBodyJointNames()).
+constexpr int kUpperBodyJoints = 16;
+constexpr int kTorsoJoints = 2;  ///< the first entries of an UpperBodyVector
+using UpperBodyVector = Eigen::Matrix<double, kUpperBodyJoints, 1>;
+/// Hand Jacobian over the upper-body joints, base frame, rows [linear (m/rad); angular (rad/rad)].
+using HandJacobian = Eigen::Matrix<double, 6, kUpperBodyJoints>;
+
+/// Joint names in UpperBodyVector order.
+const std::array<const char*, kUpperBodyJoints>& upperBodyJointNames();
+/// Index of each upper-body joint in the 30-joint encoder order (ReemcNames::joints()).
+const std::array<int, kUpperBodyJoints>& upperBodyEncoderIndices();
+/// The upper-body entries of an encoder-order vector. @throws std::invalid_argument unless it
+/// has 30 entries.
+UpperBodyVector gatherUpperBody(const std::vector<double>& encoder);
+/// Writes `v` into the upper-body entries of `encoder`, leaving the others.
+/// @throws std::invalid_argument unless `encoder` has 30 entries.
+void scatterUpperBody(const UpperBodyVector& v, std::vector<double>& encoder);
+
+/// Parameters of the upper-body controller. Scalars default to the study's values
+/// (method.md §5, config keys in interfaces.md); vectors default to zero, which validate()
+/// rejects for the limits: start from reemcDefaults().
+struct UpperBodyParams {
+  double eps_force_N = 5.0;     ///< controller.eps_force_N: contact threshold on |f_m| (N)
+  double eps_moment_Nm = 1.5;   ///< controller.eps_moment_Nm: threshold on |m_m| (N m)
+  double transition_s = 0.5;    ///< controller.transition_s: t_t of every gain change (s); 0 = step
+  double gji_min_torso = 0.6;   ///< controller.gji_min_torso: G_J^i diagonal in contact, torso (1)
+  double gji_min_other = 0.0;   ///< controller.gji_min_other: the same for the 14 arm joints (1)
+  double period_s = 0.001;      ///< controller.period_s: integration step of q_c (s), the 1 kHz tick
+
+  Vector6d G_T = Vector6d::Zero();   ///< admittance gain, diagonal (1: wrench to virtual wrench)
+  Vector6d K_PT = Vector6d::Zero();  ///< task stiffness, diagonal (N/m, N m/rad)
+  Vector6d K_DT = Vector6d::Zero();  ///< task damping, diagonal (N s/m, N m s/rad)
+  UpperBodyVector K_PJ = UpperBodyVector::Zero();  ///< joint stiffness (N m/rad)
+  UpperBodyVector K_DJ = UpperBodyVector::Zero();  ///< joint damping (N m s/rad)
+  UpperBodyVector velocity_limit = UpperBodyVector::Zero();  ///< |dq_c| bound (rad/s)
+  UpperBodyVector lower = UpperBodyVector::Zero();           ///< q_c bounds (rad)
+  UpperBodyVector upper = UpperBodyVector::Zero();
+
+  /// REEM-C: URDF position limits, PAL's controller velocity limits (reemc_facts.md §2) and
+  /// duet's gains (justified in upper_body.cpp; tabulated in docs/parameters.md).
+  static UpperBodyParams reemcDefaults();
+  /// @throws duet::InputError, one line naming the key, e.g.
+  /// "controller.eps_force_N: -1 must be >= 0" or "controller.K_PT[rz]: nan is not a finite number".
+  void validate() const;
+};
+
+/// One gain's gradual change. When the target changes, the value moves from its current value
+/// to the new target along the smoothstep s(tau) = 3 tau^2 - 2 tau^3, tau = (t - t0) / t_t
+/// clamped to [0, 1]: start at t0, the midpoint at t0 + t_t/2, the target from t0 + t_t on.
+/// Continuous in value; a retarget mid-ramp restarts from the current value.
+class GainRamp {
+ public:
+  /// Settled at `value`. @throws duet::InputError if transition_s is negative or not finite
+  /// ("controller.transition_s: ...").
+  explicit GainRamp(double value = 1.0, double transition_s = 0.5);
+  /// Asks for `target` from time t (s). A different target restarts the ramp at t from
+  /// value(t); the current target leaves the ramp running.
+  void setTarget(double target, double t);
+  /// The value at time t (s); before the latest restart it is that ramp's start.
+  double value(double t) const;
+  double target() const { return target_; }
+  bool settled(double t) const { return t >= t0_ + transition_s_; }
+
+ private:
+  double start_, target_;
+  double t0_ = 0;
+  double transition_s_;
+};
+
+/// One hand's inputs for a tick. Wrenches act at the hand point of J (the palm frame origin),
+/// moments about that point; every vector is in the base frame.
+struct HandInput {
+  bool active = true;                  ///< in contact: counts in n_h and in tau_adm
+  Vector6d F_m = Vector6d::Zero();     ///< measured wrench (N, N m), from the wrist F/T
+  Vector6d X_err = Vector6d::Zero();   ///< X - X_d: [p - p_d (m); rotation vector of R R_d^T (rad)]
+  Vector6d V_err = Vector6d::Zero();   ///< Xdot - Xdot_d: [v - v_d (m/s); w - w_d (rad/s)]
+  Vector6d F_app = Vector6d::Zero();   ///< actively applied wrench, the HW cue (N, N m)
+  HandJacobian J = HandJacobian::Zero();
+};
+
+/// One hand's share of the latest tick (base frame).
+struct HandStatus {
+  Vector6d F_adm = Vector6d::Zero();    ///< G_T F_m (N, N m)
+  Vector6d F_imp = Vector6d::Zero();    ///< -K_PT X~ - K_DT dX~ with the current scale
+  Vector6d F_d = Vector6d::Zero();      ///< F_adm + F_imp + F_app
+  Vector6d K_scale = Vector6d::Ones();  ///< current factor on K_PT and K_DT per axis (1)
+  bool above_eps = false;               ///< |f_m| >= eps_force_N or |m_m| >= eps_moment_Nm
+};
+
+/// What the controller computed at its latest tick.
+struct UpperBodyStatus {
+  double t = 0;                                     ///< s
+  std::array<HandStatus, 2> hand;                   ///< left, right (ReemcNames::hand order)
+  int n_active = 0;                                 ///< n_h
+  UpperBodyVector tau_adm = UpperBodyVector::Zero();  ///< (1/n_h) sum J^T F_d (N m)
+  UpperBodyVector tau_imp = UpperBodyVector::Zero();  ///< -K_PJ q~ - K_DJ dq~ (N m)
+  UpperBodyVector G_Ji = UpperBodyVector::Ones();     ///< current diagonal of G_J^i (rad/s per N m)
+};
+
+/// The hierarchical upper-body controller (method.md §3). Hands are indexed 0 = left,
+/// 1 = right. Gains start settled (K scale 1, G_J^i = I), as for hands not yet touched.
+class UpperBodyController {
+ public:
+  /// @throws duet::InputError from p.validate(); std::invalid_argument if q_c0 (rad) is not
+  /// finite or lies outside [p.lower, p.upper].
+  UpperBodyController(UpperBodyParams p, const UpperBodyVector& q_c0);
+
+  /// One tick at time t (s), to be called once per period_s (t drives the gain ramps, period_s
+  /// the integration). q_tilde = q - q_d (rad), qdot_tilde = qdot - qdot_d (rad/s).
+  /// Returns q_c (rad), clamped; dqCommand() is the matching dq_c (rad/s).
+  /// @throws std::invalid_argument if t, q_tilde, qdot_tilde, a hand's F_m or an active hand's
+  /// other inputs are not finite; the controller is then left unchanged.
+  const UpperBodyVector& step(double t, const std::array<HandInput, 2>& hands,
+                              const UpperBodyVector& q_tilde, const UpperBodyVector& qdot_tilde);
+
+  const UpperBodyVector& qCommand() const { return q_c_; }    ///< rad
+  const UpperBodyVector& dqCommand() const { return dq_c_; }  ///< rad/s
+  const UpperBodyStatus& status() const { return status_; }
+  const UpperBodyParams& params() const { return p_; }
+
+ private:
+  static void requireFiniteInputs(double t, const std::array<HandInput, 2>& hands,
+                                  const UpperBodyVector& q_tilde, const UpperBodyVector& qdot_tilde);
+  bool aboveEps(const Vector6d& F_m) const;
+  void updateHand(int h, const HandInput& in, double t);
+  UpperBodyVector projectWrenches(const std::array<HandInput, 2>& hands);
+  void updateJointGains(bool any_above, double t);
+  void integrate(const UpperBodyVector& dq);
+
+  UpperBodyParams p_;
+  UpperBodyVector q_c_, dq_c_ = UpperBodyVector::Zero();
+  std::array<std::array<GainRamp, 6>, 2> k_ramp_;     ///< per hand and axis
+  std::array<GainRamp, kUpperBodyJoints> gji_ramp_;  ///< per joint
+  UpperBodyStatus status_;
+};
+
+}  // namespace duet::robot

@@ -1,0 +1,63 @@
+#pragma once
+// The upper-body controller on the robot: the hands as it sees them (pose, twist and Jacobian of
+// each palm frame relative to the base frame, wrist F/T wrenches moved to the palm) and the
+// 1 kHz task that feeds method.md §3's laws and writes the 16 joint commands.
+
+#include <Eigen/Geometry>
+#include <Simbody.h>
+
+#include "duet/robot/robot.h"
+#include "duet/robot/upper_body.h"
+
+namespace duet::robot {
+
+struct HandKinematics {
+  Eigen::Isometry3d X_BH = Eigen::Isometry3d::Identity();  ///< palm frame in the base frame
+  HandJacobian J = HandJacobian::Zero();  ///< base frame, rows [linear; angular], 16 columns
+  Vector6d V_BH = Vector6d::Zero();       ///< J qdot: [v (m/s); w (rad/s)] relative to the base
+};
+
+/// Hand `side` (0 left, 1 right) at the state's joint positions and velocities (Velocity
+/// stage). The base's own motion does not enter: everything is relative to the pelvis.
+HandKinematics calcHandKinematics(const Robot& robot, const SimTK::State& s, int side);
+
+/// Pose error X - X_d as the controller uses it: [p - p_d; rotation vector of R R_d^T].
+Vector6d calcPoseError(const Eigen::Isometry3d& X, const Eigen::Isometry3d& X_d);
+
+/// The wrench the partner exerts on hand `side`, [f; m about the palm origin], base frame,
+/// from that wrist's F/T reading (Position stage).
+Vector6d calcHandWrench(const Robot& robot, const SimTK::State& s, const RobotSensors& sensors,
+                        int side);
+
+/// Targets and cues for one tick, in the base frame.
+struct UpperBodyTargets {
+  std::array<Eigen::Isometry3d, 2> X_d{Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity()};
+  std::array<Vector6d, 2> F_app{Vector6d::Zero(), Vector6d::Zero()};  ///< HW cue
+  UpperBodyVector q_d = UpperBodyVector::Zero();                      ///< rad
+  std::array<bool, 2> active{true, true};                             ///< hands in the task
+};
+
+/// Runs the UpperBodyController every control tick on the robot's sensors.
+class UpperBodyTask {
+ public:
+  /// Starts from the state's joint positions (commands = positions) with the hands' current
+  /// poses as targets.
+  UpperBodyTask(const Robot& robot, UpperBodyParams params, const SimTK::State& s);
+  /// One tick: writes the 16 upper-body commands (and their velocities) into q_c, qdot_c
+  /// (encoder order). `s` must be realized to Velocity.
+  void update(const SimTK::State& s, const RobotSensors& sensors, std::vector<double>& q_c,
+              std::vector<double>& qdot_c);
+  UpperBodyTargets& updTargets() { return targets_; }
+  const UpperBodyTargets& getTargets() const { return targets_; }
+  const UpperBodyController& controller() const { return controller_; }
+  /// Hand position error norms (m) at the latest tick, left and right.
+  const std::array<double, 2>& positionErrors() const { return position_error_; }
+
+ private:
+  const Robot& robot_;
+  UpperBodyController controller_;
+  UpperBodyTargets targets_;
+  std::array<double, 2> position_error_{0, 0};
+};
+
+}  // namespace duet::robot

@@ -1,0 +1,98 @@
+#include "duet/robot/upper_body_task.h"
+
+namespace duet::robot {
+
+namespace {
+
+Eigen::Matrix3d toEigen(const SimTK::Rotation& R) {
+  Eigen::Matrix3d m;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m(i, j) = R[i][j];
+  return m;
+}
+
+}  // namespace
+
+HandKinematics calcHandKinematics(const Robot& robot, const SimTK::State& s, int side) {
+  const auto& matter = robot.matter();
+  const LinkFrame& palm = robot.built().link(ReemcNames::hand[side]);
+  const SimTK::Transform X_GB = robot.findLinkTransformInGround(s, ReemcNames::base);
+  const SimTK::Transform X_GH = robot.findLinkTransformInGround(s, ReemcNames::hand[side]);
+  const Eigen::Matrix3d R_BG = toEigen(X_GB.R()).transpose();
+  HandKinematics k;
+  const SimTK::Transform X_BH = ~X_GB * X_GH;
+  k.X_BH.linear() = toEigen(X_BH.R());
+  k.X_BH.translation() = Eigen::Vector3d(X_BH.p()[0], X_BH.p()[1], X_BH.p()[2]);
+
+  // Simbody's frame Jacobian: rows [angular; linear] in Ground, one column per u. The joint
+  // columns are the hand's motion per joint rate with the base held still.
+  SimTK::Matrix J_G;
+  matter.calcFrameJacobian(s, palm.body, palm.X_BL.p(), J_G);
+  const auto& names = upperBodyJointNames();
+  const SimTK::Vector& u = s.getU();
+  Eigen::Matrix<double, kUpperBodyJoints, 1> qdot;
+  for (int c = 0; c < kUpperBodyJoints; ++c) {
+    const JointMobilizer& j = robot.built().joint(names[c]);
+    const int col = matter.getMobilizedBody(j.body).getFirstUIndex(s);
+    Eigen::Vector3d w, v;
+    for (int r = 0; r < 3; ++r) {
+      w[r] = J_G(r, col);
+      v[r] = J_G(3 + r, col);
+    }
+    k.J.block<3, 1>(0, c) = R_BG * v;
+    k.J.block<3, 1>(3, c) = R_BG * w;
+    qdot[c] = u[col];
+  }
+  k.V_BH = k.J * qdot;
+  return k;
+}
+
+Vector6d calcPoseError(const Eigen::Isometry3d& X, const Eigen::Isometry3d& X_d) {
+  Vector6d e;
+  e.head<3>() = X.translation() - X_d.translation();
+  const Eigen::AngleAxisd aa(Eigen::Matrix3d(X.linear() * X_d.linear().transpose()));
+  e.tail<3>() = aa.angle() * aa.axis();
+  return e;
+}
+
+Vector6d calcHandWrench(const Robot& robot, const SimTK::State& s, const RobotSensors& sensors,
+                        int side) {
+  const SimTK::Transform X_GB = robot.findLinkTransformInGround(s, ReemcNames::base);
+  const SimTK::Transform X_GS = robot.findLinkTransformInGround(s, ReemcNames::wrist_ft[side]);
+  const SimTK::Vec3 p_GH = robot.findLinkTransformInGround(s, ReemcNames::hand[side]).p();
+  const SimTK::SpatialVec& w = sensors.wrist[side].external_S;
+  const SimTK::Vec3 f_G = X_GS.R() * w[1];
+  const SimTK::Vec3 m_G = X_GS.R() * w[0] + (X_GS.p() - p_GH) % f_G;  // about the palm origin
+  const SimTK::Vec3 f_B = ~X_GB.R() * f_G, m_B = ~X_GB.R() * m_G;
+  Vector6d out;
+  out << f_B[0], f_B[1], f_B[2], m_B[0], m_B[1], m_B[2];
+  return out;
+}
+
+UpperBodyTask::UpperBodyTask(const Robot& robot, UpperBodyParams params, const SimTK::State& s)
+    : robot_(robot),
+      controller_(std::move(params), gatherUpperBody(robot.getJointPositions(s))) {
+  targets_.q_d = gatherUpperBody(robot.getJointPositions(s));
+  for (int side = 0; side < 2; ++side) targets_.X_d[side] = calcHandKinematics(robot, s, side).X_BH;
+}
+
+void UpperBodyTask::update(const SimTK::State& s, const RobotSensors& sensors,
+                           std::vector<double>& q_c, std::vector<double>& qdot_c) {
+  std::array<HandInput, 2> in;
+  for (int side = 0; side < 2; ++side) {
+    const HandKinematics k = calcHandKinematics(robot_, s, side);
+    in[side].active = targets_.active[side];
+    in[side].F_m = calcHandWrench(robot_, s, sensors, side);
+    in[side].X_err = calcPoseError(k.X_BH, targets_.X_d[side]);
+    in[side].V_err = k.V_BH;  // the targets are held still between ticks
+    in[side].F_app = targets_.F_app[side];
+    in[side].J = k.J;
+    position_error_[side] = in[side].X_err.head<3>().norm();
+  }
+  const UpperBodyVector q = gatherUpperBody(sensors.q), qdot = gatherUpperBody(sensors.qdot);
+  controller_.step(sensors.t, in, q - targets_.q_d, qdot);
+  scatterUpperBody(controller_.qCommand(), q_c);
+  scatterUpperBody(controller_.dqCommand(), qdot_c);
+}
+
+}  // namespace duet::robot

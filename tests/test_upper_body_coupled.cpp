@@ -1,0 +1,92 @@
+// method.md §3's controller on the robot in the contact simulation (robot alone, standing):
+// compliance to a push, the gain ramps, and the return to the target after release.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "duet/coupling/simulation.h"
+#include "duet/experiments/walk.h"
+#include "duet/robot/upper_body_task.h"
+
+namespace {
+
+using namespace duet;
+using robot::ReemcNames;
+
+struct StandingWithArms {
+  StandingWithArms() : sim(robot::RobotModel::load(robot::defaultRobotUrdf())) {
+    std::vector<double> q = experiments::openArmPosture();
+    // Knees slightly bent (the standing posture), arms in the open position.
+    for (int side = 0; side < 2; ++side) {
+      q[sim.robot().jointIndex(ReemcNames::leg_joints[side][2])] = -0.3;
+      q[sim.robot().jointIndex(ReemcNames::leg_joints[side][3])] = 0.6;
+      q[sim.robot().jointIndex(ReemcNames::leg_joints[side][4])] = -0.3;
+    }
+    sim.placeStanding(q);
+    q_c = q;
+    qdot_c.assign(q.size(), 0.0);
+    sim.system().realize(sim.getState(), SimTK::Stage::Velocity);
+    task = std::make_unique<robot::UpperBodyTask>(sim.robot(), robot::UpperBodyParams::reemcDefaults(),
+                                                  sim.getState());
+  }
+  /// Advances `seconds` with the controller in the loop; `each` sees every tick.
+  template <class F>
+  void run(double seconds, F&& each) {
+    const long ticks = std::lround(seconds / sim.params().control_period_s);
+    for (long k = 0; k < ticks; ++k)
+      sim.advance([&](const robot::RobotSensors& sensors) {
+        task->update(sim.getState(), sensors, q_c, qdot_c);
+        sim.setCommands(q_c, qdot_c);
+        each();
+      });
+  }
+  Eigen::Vector3d handInBase(int side) {
+    sim.system().realize(sim.getState(), SimTK::Stage::Velocity);
+    return robot::calcHandKinematics(sim.robot(), sim.getState(), side).X_BH.translation();
+  }
+  coupling::CoSimulation sim;
+  std::unique_ptr<robot::UpperBodyTask> task;
+  std::vector<double> q_c, qdot_c;
+};
+
+TEST(UpperBodyCoupled, HoldsTheHandsStillWithoutContact) {
+  StandingWithArms w;
+  const Eigen::Vector3d p0 = w.handInBase(0), p1 = w.handInBase(1);
+  w.run(2.0, [] {});
+  EXPECT_LT((w.handInBase(0) - p0).norm(), 1e-3);  // m: no input, no motion
+  EXPECT_LT((w.handInBase(1) - p1).norm(), 1e-3);
+}
+
+TEST(UpperBodyCoupled, YieldsToAPushThenReturns) {
+  StandingWithArms w;
+  const Eigen::Vector3d target = w.handInBase(0);
+  w.run(0.5, [] {});
+  // 10 N forward (world = base here), above eps_F = 5 N, on the left palm for 0.8 s.
+  w.sim.setExternalForce(ReemcNames::hand[0], SimTK::Vec3(0), SimTK::Vec3(10, 0, 0));
+  double scale_at_start = -1, scale_at_half = -1, scale_after_ramp = -1;
+  int tick = 0;
+  w.run(0.8, [&] {
+    ++tick;
+    const double scale = w.task->controller().status().hand[0].K_scale[0];
+    if (tick == 2) scale_at_start = scale;
+    if (tick == 251) scale_at_half = scale;  // 0.25 s after the first tick above eps
+    scale_after_ramp = scale;
+  });
+  const Eigen::Vector3d moved = w.handInBase(0) - target;
+  std::cout << "hand moved " << moved.transpose() << " m under the push\n";
+  // Along the push: the J^T law moves the hand along J J^T f, not f itself (J J^T of the arm
+  // in the open position is anisotropic, measured cos ~0.7), so ask for a clear forward
+  // component and a direction within 55 deg of the push.
+  EXPECT_GT(moved.x(), 0.01) << moved.transpose();
+  EXPECT_GT(moved.x(), 0.57 * moved.norm()) << moved.transpose();
+  // The impedance gains ramp down over t_t = 0.5 s (smoothstep): ~1, 1/2, then 0.
+  EXPECT_GT(scale_at_start, 0.99);
+  EXPECT_NEAR(scale_at_half, 0.5, 0.02);
+  EXPECT_NEAR(scale_after_ramp, 0.0, 1e-9);
+  w.sim.clearExternalForces();
+  w.run(2.0, [] {});
+  EXPECT_LT((w.handInBase(0) - target).norm(), 5e-3);  // back within 2 s (5 mm)
+}
+
+}  // namespace
