@@ -7,7 +7,8 @@ add_library(duet_robot
   src/preview_control.cpp
   src/upper_body.cpp
   src/walking.cpp
-  src/upper_body_task.cpp)
+  src/upper_body_task.cpp
+  src/leading.cpp)
 add_library(duet::robot ALIAS duet_robot)
 target_include_directories(duet_robot PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -26,6 +26,7 @@ duet_test(test_footsteps)
 duet_test(test_preview_control)
 duet_test(test_leg_ik)
 duet_test(test_walking)
+duet_test(test_leading)
 duet_test(test_upper_body_coupled)
 duet_test(test_upper_body)
 

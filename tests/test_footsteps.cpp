@@ -456,3 +456,18 @@ TEST_F(Infeasible, BoxStepWithFeetTooClose) {
 }
 
 }  // namespace
+
+TEST(FootstepPlan, PausesDelayTheFollowingSteps) {
+  GaitParams g;
+  const FootstepPlan plan = FootstepPlan::boxStep(3, 0.075, g, StepLimits{}, {0.0, 0.7, 0.25});
+  const auto& s = plan.steps();
+  EXPECT_NEAR(s[0].t_start, g.start_hold_s, 1e-12);
+  EXPECT_NEAR(s[1].t_start, s[0].t_landing + 0.7, 1e-12);
+  EXPECT_NEAR(s[2].t_start, s[1].t_landing + 0.25, 1e-12);
+  // During a pause both feet stand and the ZMP stays on the previous stance foot.
+  const double mid_pause = s[0].t_landing + 0.35;
+  EXPECT_EQ(plan.stepAt(mid_pause), nullptr);
+  EXPECT_LT((plan.zmpReference(mid_pause) - plan.zmpReference(s[0].t_landing - 1e-6)).norm(), 1e-9);
+  EXPECT_THROW(FootstepPlan::boxStep(3, 0.075, g, StepLimits{}, {0.0, -0.1, 0.0}), duet::InputError);
+  EXPECT_THROW(FootstepPlan::boxStep(3, 0.075, g, StepLimits{}, {0.0}), duet::InputError);
+}

@@ -162,7 +162,9 @@ FootstepPlan::FootstepPlan(const FootPose& left0, const FootPose& right0,
                        "), below walking.min_foot_separation_m " +
                        num(limits.min_foot_separation_m));
 
-    s.t_start = gait.start_hold_s + k * gait.step_s;
+    if (!finite(c.pause_s) || c.pause_s < 0.0)
+      throw InputError(who + ": pause " + num(c.pause_s) + " s must be >= 0");
+    s.t_start = (steps_.empty() ? gait.start_hold_s : steps_.back().t_landing) + c.pause_s;
     s.t_liftoff = s.t_start + gait.double_support_s;
     s.t_landing = s.t_start + gait.step_s;
     s.box_step = 0;
@@ -172,11 +174,14 @@ FootstepPlan::FootstepPlan(const FootPose& left0, const FootPose& right0,
 }
 
 FootstepPlan FootstepPlan::boxStep(int num_steps, double hip_spacing_m, const GaitParams& gait,
-                                   const StepLimits& limits) {
+                                   const StepLimits& limits, const std::vector<double>& pauses_s) {
   if (num_steps < 0)
     throw InputError("box step: number of steps " + std::to_string(num_steps) + " is negative");
   if (!finite(hip_spacing_m) || hip_spacing_m <= 0.0)
     throw InputError("box step: hip spacing " + num(hip_spacing_m) + " m must be positive");
+  if (!pauses_s.empty() && pauses_s.size() != static_cast<std::size_t>(num_steps))
+    throw InputError("box step: " + std::to_string(pauses_s.size()) + " pauses for " +
+                     std::to_string(num_steps) + " steps");
   const auto& table = boxStepTable();
   std::vector<StepCommand> cmds;
   cmds.reserve(static_cast<std::size_t>(num_steps));
@@ -187,6 +192,7 @@ FootstepPlan FootstepPlan::boxStep(int num_steps, double hip_spacing_m, const Ga
     c.dx = r.dx;
     c.dy = r.dy;
     c.dyaw = 0.0;
+    c.pause_s = pauses_s.empty() ? 0.0 : pauses_s[static_cast<std::size_t>(k)];
     cmds.push_back(c);
   }
   FootPose l, r;

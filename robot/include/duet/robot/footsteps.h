@@ -32,6 +32,7 @@ const std::array<BoxStepRow, 6>& boxStepTable();
 struct StepCommand {
   Foot foot = Foot::Left;
   double dx = 0, dy = 0, dyaw = 0;
+  double pause_s = 0;  ///< standing (both feet down) after the previous landing before this step
 };
 
 struct GaitParams {
@@ -77,9 +78,11 @@ class FootstepPlan {
   /// @throws duet::InputError (names the step and the limit) for an infeasible plan.
   FootstepPlan(const FootPose& left0, const FootPose& right0, const std::vector<StepCommand>& steps,
                const GaitParams& gait = {}, const StepLimits& limits = {});
-  /// The box step looped for `num_steps` steps, from feet at (0, +-hip_spacing).
+  /// The box step looped for `num_steps` steps, from feet at (0, +-hip_spacing). `pauses_s[k]`
+  /// (optional, one per step) is step k's StepCommand::pause_s.
   static FootstepPlan boxStep(int num_steps, double hip_spacing_m = 0.075,
-                              const GaitParams& gait = {}, const StepLimits& limits = {});
+                              const GaitParams& gait = {}, const StepLimits& limits = {},
+                              const std::vector<double>& pauses_s = {});
 
   const std::vector<PlannedStep>& steps() const { return steps_; }
   const GaitParams& gait() const { return gait_; }
