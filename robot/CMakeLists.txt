@@ -8,7 +8,8 @@ add_library(duet_robot
   src/upper_body.cpp
   src/walking.cpp
   src/upper_body_task.cpp
-  src/leading.cpp)
+  src/leading.cpp
+  src/open_posture.cpp)
 add_library(duet::robot ALIAS duet_robot)
 target_include_directories(duet_robot PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -29,6 +29,7 @@ duet_test(test_walking)
 duet_test(test_leading)
 duet_test(test_upper_body_coupled)
 duet_test(test_upper_body)
+duet_test(test_open_posture)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/helper_tests.cmake OPTIONAL)
 

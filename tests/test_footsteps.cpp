@@ -471,3 +471,11 @@ TEST(FootstepPlan, PausesDelayTheFollowingSteps) {
   EXPECT_THROW(FootstepPlan::boxStep(3, 0.075, g, StepLimits{}, {0.0, -0.1, 0.0}), duet::InputError);
   EXPECT_THROW(FootstepPlan::boxStep(3, 0.075, g, StepLimits{}, {0.0}), duet::InputError);
 }
+
+TEST(FootstepPlan, StopAfterKeepsTheStepInProgress) {
+  FootstepPlan plan = FootstepPlan::boxStep(6);
+  const double t = plan.steps()[2].t_start + 0.4;  // during step 3
+  EXPECT_EQ(plan.stopAfter(t), 3u);
+  EXPECT_NEAR(plan.endTime(), plan.steps()[2].t_landing + plan.gait().end_hold_s, 1e-12);
+  EXPECT_EQ(plan.stepAt(plan.steps()[2].t_landing + 0.5), nullptr);
+}

@@ -203,6 +203,11 @@ FootstepPlan FootstepPlan::boxStep(int num_steps, double hip_spacing_m, const Ga
   return plan;
 }
 
+std::size_t FootstepPlan::stopAfter(double t) {
+  while (!steps_.empty() && steps_.back().t_start > t) steps_.pop_back();
+  return steps_.size();
+}
+
 double FootstepPlan::endTime() const {
   if (steps_.empty()) return gait_.start_hold_s;
   return steps_.back().t_landing + gait_.end_hold_s;

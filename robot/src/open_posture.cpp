@@ -19,7 +19,7 @@ constexpr int kMaxIterations = 200;
 constexpr double kLambda = 0.05;   ///< DLS damping (m, rad)
 constexpr double kMaxStep = 0.2;   ///< largest joint step per iteration (rad)
 constexpr double kTolPos = 1e-3;   ///< converged: m
-constexpr double kTolRot = SimTK::Pi / 180.0;  ///< converged: rad (1 deg)
+constexpr double kTolRot = 3.14159265358979323846 / 180.0;  ///< converged: rad (1 deg)
 /// Iterating stops early once both palms are this close (m, rad): far below the 1 mm / 1 deg
 /// acceptance, so left and right come out equally tight (and mirror each other).
 constexpr double kTight = 1e-10;
@@ -63,9 +63,8 @@ Eigen::Isometry3d openPalmTarget(const OpenPostureParams& p, int side) {
   //  - at the zero pose (arms hanging, palm frame x down) the facts put the palm origin at
   //    |y| = 0.23008 and the grasping frame at |y| = 0.21008: +y faces the body midline for
   //    both hands, the palms-to-thighs pose of a hanging arm, and then the right thumb
-  //    (+z = x × y = down × left = forward) points forward like a human's. With +y inside,
-  //    x (fingers) × y (palm normal) = z points to the right thumb and away from the left one,
-  //    which is a right and a left hand of the same chirality as a human's.
+  //    (+z = x × y = down × left = forward) points forward, as a human's does (and the left
+  //    thumb, at -z = -(down × right) = forward, too). -y inside would turn both backward.
   // Palm up with the fingers forward is then, for both hands, x_palm = +x_B, y_palm = +z_B,
   // z_palm = x × y = -y_B: Rx(+90 deg); each thumb points outward (right thumb -y_B, left
   // thumb at -z_palm = +y_B), as on a human's palm-up hands.
@@ -76,23 +75,12 @@ Eigen::Isometry3d openPalmTarget(const OpenPostureParams& p, int side) {
   return X;
 }
 
-std::vector<double> solveOpenPosture(const Robot& robot, const OpenPostureParams& p,
-                                     const std::vector<double>& q_legs) {
-  p.validate();
+ArmIkResult solveArms(const Robot& robot, const std::array<Eigen::Isometry3d, 2>& X_d,
+                      const std::vector<double>& q_start) {
   const int n = robot.model().numJoints();
-  if (int(q_legs.size()) != n)
-    throw std::invalid_argument("solveOpenPosture: q_legs must have " + std::to_string(n) +
-                                " joints, got " + std::to_string(q_legs.size()));
-  std::vector<double> q(std::size_t(n), 0.0);
-  for (const auto& leg : ReemcNames::leg_joints)
-    for (const char* name : leg) {
-      const int i = robot.jointIndex(name);
-      if (!std::isfinite(q_legs[std::size_t(i)]))
-        throw std::invalid_argument(std::string("solveOpenPosture: q_legs[") + name + "] = " +
-                                    num(q_legs[std::size_t(i)]) + " is not finite");
-      q[std::size_t(i)] = q_legs[std::size_t(i)];
-    }
-
+  if (int(q_start.size()) != n)
+    throw std::invalid_argument("solveArms: q_start must have " + std::to_string(n) + " joints");
+  std::vector<double> q = q_start;
   // A kinematic copy with the base welded: the palm poses relative to the pelvis depend on
   // the upper-body joints only.
   SimTK::MultibodySystem system;
@@ -105,7 +93,7 @@ std::vector<double> solveOpenPosture(const Robot& robot, const OpenPostureParams
   const auto& names = upperBodyJointNames();
   std::array<std::array<int, kArmJoints>, 2> cols{};
   std::array<int, 2> filled{0, 0};
-  UpperBodyVector qub = UpperBodyVector::Zero(), lower, upper;
+  UpperBodyVector qub = gatherUpperBody(q), lower, upper;
   for (int c = 0; c < kUpperBodyJoints; ++c) {
     const std::string name = names[std::size_t(c)];
     const JointMobilizer& j = kin.built().joint(name);
@@ -114,14 +102,11 @@ std::vector<double> solveOpenPosture(const Robot& robot, const OpenPostureParams
     const int side = startsWith(name, "arm_left_") ? 0 : startsWith(name, "arm_right_") ? 1 : -1;
     if (side < 0) continue;
     cols[std::size_t(side)][std::size_t(filled[std::size_t(side)]++)] = c;
-    // Start with the elbows at 90 deg (forearms forward): the natural elbow-down branch.
-    if (name == "arm_left_4_joint" || name == "arm_right_4_joint") qub[c] = SimTK::Pi / 2;
     qub[c] = std::clamp(qub[c], lower[c], upper[c]);
   }
   if (filled[0] != kArmJoints || filled[1] != kArmJoints)
-    throw std::logic_error("solveOpenPosture: expected 7 joints per arm");
+    throw std::logic_error("solveArms: expected 7 joints per arm");
 
-  const std::array<Eigen::Isometry3d, 2> X_d{openPalmTarget(p, 0), openPalmTarget(p, 1)};
   std::array<Vector6d, 2> e;
   for (int it = 0;; ++it) {
     scatterUpperBody(qub, q);
@@ -174,6 +159,36 @@ std::vector<double> solveOpenPosture(const Robot& robot, const OpenPostureParams
     }
   }
 
+  scatterUpperBody(qub, q);
+  ArmIkResult r{q, e, true};
+  for (int side = 0; side < 2; ++side)
+    r.converged = r.converged && e[std::size_t(side)].head<3>().norm() <= kTolPos &&
+                  e[std::size_t(side)].tail<3>().norm() <= kTolRot;
+  return r;
+}
+
+std::vector<double> solveOpenPosture(const Robot& robot, const OpenPostureParams& p,
+                                     const std::vector<double>& q_legs) {
+  p.validate();
+  const int n = robot.model().numJoints();
+  if (int(q_legs.size()) != n)
+    throw std::invalid_argument("solveOpenPosture: q_legs must have " + std::to_string(n) +
+                                " joints, got " + std::to_string(q_legs.size()));
+  std::vector<double> q(std::size_t(n), 0.0);
+  for (const auto& leg : ReemcNames::leg_joints)
+    for (const char* name : leg) {
+      const int i = robot.jointIndex(name);
+      if (!std::isfinite(q_legs[std::size_t(i)]))
+        throw std::invalid_argument(std::string("solveOpenPosture: q_legs[") + name + "] = " +
+                                    num(q_legs[std::size_t(i)]) + " is not finite");
+      q[std::size_t(i)] = q_legs[std::size_t(i)];
+    }
+
+  // Start with the elbows at 90 deg (forearms forward): the natural elbow-down branch.
+  for (const char* elbow : {"arm_left_4_joint", "arm_right_4_joint"})
+    q[std::size_t(robot.jointIndex(elbow))] = SimTK::Pi / 2;
+  const ArmIkResult ik = solveArms(robot, {openPalmTarget(p, 0), openPalmTarget(p, 1)}, q);
+  const std::array<Vector6d, 2>& e = ik.error;
   // Accept within 1 mm / 1 deg; otherwise blame the target coordinate the worse palm misses most.
   int worst = -1;
   double worst_score = 1.0;
@@ -202,8 +217,7 @@ std::vector<double> solveOpenPosture(const Robot& robot, const OpenPostureParams
                         num(ew.tail<3>().norm() * 180.0 / SimTK::Pi) + " deg from its target after " +
                         std::to_string(kMaxIterations) + " iterations)");
   }
-  scatterUpperBody(qub, q);
-  return q;
+  return ik.q;
 }
 
 }  // namespace duet::robot

@@ -85,6 +85,9 @@ class FootstepPlan {
                               const std::vector<double>& pauses_s = {});
 
   const std::vector<PlannedStep>& steps() const { return steps_; }
+  /// Drops every step that has not started by time t (s): the step in progress finishes and
+  /// the robot then stands (a safety stop). Returns how many steps remain.
+  std::size_t stopAfter(double t);
   const GaitParams& gait() const { return gait_; }
   double endTime() const;  ///< last landing + end hold
 

@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 
+#include <array>
 #include <vector>
 
 #include "duet/robot/robot.h"
@@ -14,12 +15,14 @@ namespace duet::robot {
 /// Where the palms go in the open position. Keys "posture.<field>"; all lengths in m.
 struct OpenPostureParams {
   /// Palm origin above the ground when standing (waist height of the study's open position).
-  /// 0.95 m with the 0.80 m walking pelvis puts the palm 0.15 m above the base frame: the
-  /// upper arms then hang within ~13 deg of vertical and the elbows are bent to ~84 deg, the
-  /// REEM-C's relaxed "forearms forward" pose (its elbows sit 0.175 m above the base frame;
-  /// upper arm 0.23 m, forearm 0.238 m, wrist centre to palm origin 0.067 m; reemc_facts §8).
-  /// The solver reaches about 0.75 .. 1.35 m at the default forward distance (see
-  /// test_open_posture's sweep); heights well away from 0.95 m need a raised or stretched arm.
+  /// 0.95 m with the 0.80 m walking pelvis puts the palm 0.15 m above the base frame, close
+  /// to the REEM-C's relaxed "upper arm down, forearm forward" pose (shoulder centre 0.406 m
+  /// and elbow 0.175 m above the base frame at the zero pose; upper arm 0.23 m, forearm
+  /// 0.238 m, wrist centre to palm origin 0.067 m; reemc_facts §8). Solved there, the upper
+  /// arm is 12 deg from vertical (the least of test_open_posture's 0.60 .. 1.50 m sweep at
+  /// hand_forward_m 0.35) and the elbow is bent 81 deg. The sweep reaches 0.85 .. 1.50 m:
+  /// lower, the arm would have to stretch beyond its length (0.80 m fails); higher, the upper
+  /// arm rises (25 deg at 1.05 m, 44 deg at 1.20 m, above horizontal at 1.45 m).
   double hand_height_m = 0.95;
   double hand_forward_m = 0.35;   ///< palm origin in front of the pelvis (base frame x)
   double hand_lateral_m = 0.23;   ///< |y| of each palm origin (base frame); the shoulder
@@ -38,6 +41,19 @@ struct OpenPostureParams {
 /// Orientation (both hands): palm frame x = base +x (fingers forward), palm frame +y (the
 /// palm's inside face) = base +z (palm up), palm frame z = base -y; i.e. Rx(+90 deg).
 Eigen::Isometry3d openPalmTarget(const OpenPostureParams& p, int side);
+
+/// Arms solved for two palm targets.
+struct ArmIkResult {
+  std::vector<double> q;              ///< 30 joints, encoder order
+  std::array<Eigen::Matrix<double, 6, 1>, 2> error;  ///< final [p - p_d; rotation vector]
+  bool converged = false;             ///< both palms within 1 mm and 1 deg
+};
+
+/// Damped least squares over the 14 arm joints so each palm frame reaches X_d[side] (base
+/// frame), from q_start (30 joints; its legs, torso and head are held), within the URDF limits.
+/// @throws std::invalid_argument unless q_start has 30 entries.
+ArmIkResult solveArms(const Robot& robot, const std::array<Eigen::Isometry3d, 2>& X_d,
+                      const std::vector<double>& q_start);
 
 /// The 30-joint posture (encoder order) with the legs at `legs` (the 12 leg entries copied
 /// from q_legs; every other entry of q_legs is ignored) and the 16 upper-body joints solved by

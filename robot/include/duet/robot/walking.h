@@ -87,6 +87,8 @@ class WalkingController {
               std::vector<double>& qdot_c);
 
   const FootstepPlan& plan() const { return plan_; }
+  /// Safety stop: no step starts after t; the step in progress finishes (FootstepPlan::stopAfter).
+  void stopAfter(double t) { plan_.stopAfter(t); }
   const WalkingStatus& status() const { return status_; }
   const WalkingParams& params() const { return params_; }
   double comHeight() const { return params_.preview.com_height_m; }
