@@ -8,6 +8,7 @@
 #include <string>
 
 #include "duet/experiments/bench.h"
+#include "duet/experiments/config.h"
 #include "duet/experiments/standing.h"
 #include "duet/experiments/walk.h"
 #include "duet/constants.h"
@@ -88,6 +89,7 @@ int runBench(const ModelOptions& o, double duration, double walk_duration) {
   const auto& f = b.standing_fine;
   std::cout << "forward dynamics (robot + ground contact)  " << b.forward_dynamics_us << " us\n"
             << "sensor read (encoders, IMU, 4 F/T)         " << b.sensor_read_us << " us\n"
+            << "upper-body controller tick (2 hands, 16 j) " << b.upper_body_tick_us << " us\n"
             << "standing " << s.duration_s << " s at 1 kHz control, step "
             << s.duration_s / (s.duration_s * 1000) * 1e3 << " ms\n"
             << "  real-time factor                         " << s.real_time_factor << "x\n"
@@ -212,6 +214,42 @@ int runWalk(const ModelOptions& o, const WalkOptions& w) {
   return 0;
 }
 
+struct TrialOptions {
+  std::string signals;
+  std::string partner = "none";
+  double duration = -1;
+  int seed = -1;
+  std::string config;
+  std::vector<std::string> sets;
+  std::string out;
+};
+
+int runTrial(const ModelOptions& o, const TrialOptions& t) {
+  if (t.out.empty()) throw duet::InputError("--out: an output directory is required");
+  if (t.partner != "none" && t.partner != "human")
+    throw duet::InputError("--partner: '" + t.partner + "' is not one of human, none");
+  if (t.partner == "human")
+    throw duet::InputError("--partner: 'human' is not available yet (the follower model is an open issue); use none");
+  duet::experiments::WalkParams p = duet::experiments::defaultTrialParams();
+  p.leading->signals = duet::robot::SignalSet::parse(t.signals);
+  if (!t.config.empty()) duet::experiments::applyConfigFile(p, t.config);
+  for (const auto& s : t.sets) duet::experiments::applySetting(p, s);
+  if (t.duration >= 0) duet::experiments::applySetting(p, "trial.duration_s", std::to_string(t.duration));
+  if (t.seed >= 0) p.seed = t.seed;
+  if (!(p.duration_s > 0)) throw duet::InputError("trial.duration_s: must be > 0");
+  p.leading->validate();
+  const auto r = duet::experiments::runWalk(loadModel(o), p, [](double f) {
+    std::cerr << "\rtrial " << int(100 * f) << "%" << std::flush;
+  });
+  std::cerr << "\rtrial 100%\n";
+  duet::experiments::writeWalkOutputs(r, p, t.out);
+  std::cout << r.signals << ": steps " << r.robot_steps
+            << (r.fell ? ", FELL" : "") << (r.safety_stop ? ", SAFETY STOP" : "")
+            << ", peak hand force " << std::max(r.hand[0].peak_force_N, r.hand[1].peak_force_N)
+            << " N, cue lead " << r.cue_lead_time_s << " s, " << r.real_time_factor << "x real time\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -252,6 +290,17 @@ int main(int argc, char** argv) {
   walk->add_option("--elbow-amplitude", walk_options.elbow_amplitude,
                    "elbow oscillation at the step rate, rad");
 
+  auto* trial = app.add_subcommand("trial", "one trial of the study with the given signals");
+  addModelOptions(trial, model_options);
+  TrialOptions trial_options;
+  trial->add_option("--signals", trial_options.signals, "NS, or HW, HD, TR, SC, SD joined by +")->required();
+  trial->add_option("--partner", trial_options.partner, "human or none")->capture_default_str();
+  trial->add_option("--duration", trial_options.duration, "trial.duration_s (stepping time, s)");
+  trial->add_option("--seed", trial_options.seed, "trial.seed");
+  trial->add_option("--config", trial_options.config, "YAML file of configuration keys");
+  trial->add_option("--set", trial_options.sets, "KEY=VALUE (repeatable), e.g. signal.f_d=2");
+  trial->add_option("--out", trial_options.out, "output directory")->required();
+
   auto* bench = app.add_subcommand("bench", "print the benchmark figures of README.md");
   addModelOptions(bench, model_options);
   double bench_duration = 10.0;
@@ -275,6 +324,7 @@ int main(int argc, char** argv) {
     if (*stand) return runStand(model_options, duration);
     if (*bench) return runBench(model_options, bench_duration, bench_walk);
     if (*walk) return runWalk(model_options, walk_options);
+    if (*trial) return runTrial(model_options, trial_options);
   } catch (const duet::InputError& e) {
     std::cerr << "duet: " << e.what() << "\n";
     return 2;

@@ -1,11 +1,12 @@
 add_library(duet_experiments
   src/standing.cpp
   src/bench.cpp
-  src/walk.cpp)
+  src/walk.cpp
+  src/config.cpp)
 add_library(duet::experiments ALIAS duet_experiments)
 target_include_directories(duet_experiments PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(duet_experiments PUBLIC duet_coupling PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(duet_experiments PUBLIC duet_coupling PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
 duet_warnings(duet_experiments)
 set_target_properties(duet_experiments PROPERTIES EXPORT_NAME experiments)

@@ -90,3 +90,40 @@ TEST(UpperBodyCoupled, YieldsToAPushThenReturns) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(HandKinematics, JacobianMatchesSimbodysFrameJacobian) {
+  // calcHandKinematics builds the 16 columns from the joint axes; Simbody's calcFrameJacobian
+  // is the reference (both exact: agreement to round-off).
+  auto model = duet::robot::RobotModel::load(duet::robot::defaultRobotUrdf());
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter(system);
+  const duet::robot::Robot robot(model, matter, false,
+                                 SimTK::Transform(SimTK::Rotation(0.3, SimTK::ZAxis), SimTK::Vec3(0.2, 0.1, 0.9)));
+  system.realizeTopology();
+  SimTK::State s = system.getDefaultState();
+  std::vector<double> q(30);
+  for (int i = 0; i < 30; ++i) q[i] = 0.3 * std::sin(1.7 * i + 0.4);
+  robot.setJointPositions(s, q);
+  system.realize(s, SimTK::Stage::Velocity);
+  const SimTK::Rotation R_GB = robot.findLinkTransformInGround(s, duet::robot::ReemcNames::base).R();
+  for (int side = 0; side < 2; ++side) {
+    const auto k = duet::robot::calcHandKinematics(robot, s, side);
+    const auto& palm = robot.built().link(duet::robot::ReemcNames::hand[side]);
+    SimTK::Matrix J;
+    matter.calcFrameJacobian(s, palm.body, palm.X_BL.p(), J);
+    for (int c = 0; c < duet::robot::kUpperBodyJoints; ++c) {
+      const auto& j = robot.built().joint(duet::robot::upperBodyJointNames()[c]);
+      const int col = matter.getMobilizedBody(j.body).getFirstUIndex(s);
+      const SimTK::Vec3 w(J(0, col), J(1, col), J(2, col)), v(J(3, col), J(4, col), J(5, col));
+      const SimTK::Vec3 w_B = ~R_GB * w, v_B = ~R_GB * v;
+      for (int r = 0; r < 3; ++r) {
+        EXPECT_NEAR(k.J(r, c), v_B[r], 1e-12) << "side " << side << " col " << c;
+        EXPECT_NEAR(k.J(3 + r, c), w_B[r], 1e-12) << "side " << side << " col " << c;
+      }
+    }
+  }
+}
+
+}  // namespace

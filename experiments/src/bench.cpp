@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "duet/robot/upper_body_task.h"
+
 namespace duet::experiments {
 namespace {
 
@@ -33,6 +35,12 @@ BenchResult runBench(std::shared_ptr<const robot::RobotModel> model, double dura
         s, system.getMobilityForces(s, SimTK::Stage::Dynamics),
         system.getRigidBodyForces(s, SimTK::Stage::Dynamics), udot, A_GB);
   });
+  {
+    robot::UpperBodyTask task(sim.robot(), robot::UpperBodyParams::reemcDefaults(), s);
+    const robot::RobotSensors sensors = sim.robot().readSensors(s, A_GB);
+    std::vector<double> q_c = sim.robot().commands(), qdot_c(q_c.size(), 0.0);
+    b.upper_body_tick_us = timeMicroseconds(n, [&] { task.update(s, sensors, q_c, qdot_c); });
+  }
   volatile double sink = 0;
   b.sensor_read_us =
       timeMicroseconds(n, [&] { sink = sink + sim.robot().readSensors(s, A_GB).q[0]; });

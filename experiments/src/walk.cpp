@@ -10,8 +10,10 @@
 #include <iomanip>
 #include <sstream>
 
+#include "duet/experiments/config.h"
 #include "duet/input_error.h"
 #include "duet/experiments/standing.h"
+#include "duet/robot/upper_body_task.h"
 
 namespace duet::experiments {
 
@@ -244,18 +246,176 @@ void applyForces(coupling::CoSimulation& sim, const std::vector<TimedForce>& for
 
 }  // namespace
 
+namespace {
+
+/// The leading cues of a trial on the robot: the upper-body controller's targets per step, the
+/// cue and speech events, and the safety stop.
+class TrialCues {
+ public:
+  TrialCues(coupling::CoSimulation& sim, robot::WalkingController& wc, const WalkParams& p,
+            std::vector<robot::StepCue> cues, WalkResult& r)
+      : sim_(sim), wc_(wc), p_(p), cues_(std::move(cues)), r_(r) {
+    sim.system().realize(sim.getState(), SimTK::Stage::Velocity);
+    task_ = std::make_unique<robot::UpperBodyTask>(sim.robot(), p.controller, sim.getState());
+    rest_ = task_->getTargets();
+    rest_q_ = sim.robot().commands();
+  }
+
+  /// One tick: the cue in force, the controller, the safety check. Writes the 16 upper-body
+  /// commands into q_c, qdot_c.
+  void tick(const robot::RobotSensors& sensors, std::vector<double>& q_c, std::vector<double>& qdot_c) {
+    const double t = sensors.t;
+    const int now = stopped_ ? -1 : activeCue(t);
+    if (now != current_) switchCue(now, t);
+    announce(t);
+    task_->update(sim_.getState(), sensors, q_c, qdot_c);
+    for (int side = 0; side < 2; ++side) {
+      const double err = task_->positionErrors()[side];
+      r_.max_hand_error_m = std::max(r_.max_hand_error_m, err);
+      if (!stopped_ && err > p_.safety_deflection_m) stop(t, side, err);
+    }
+  }
+
+ private:
+  int activeCue(double t) const {
+    for (std::size_t i = 0; i < cues_.size(); ++i)
+      if (t >= cues_[i].cue_onset_s && t < cues_[i].cue_end_s) return int(i);
+    return -1;
+  }
+
+  /// New targets: the cueing hand displaced (HD) or pushed (HW), the torso turned (TR); the
+  /// desired joint positions solved for them so joint and task impedance agree.
+  void switchCue(int cue, double t) {
+    current_ = cue;
+    robot::UpperBodyTargets targets = rest_;
+    std::vector<double> q_start = rest_q_;
+    if (cue >= 0) {
+      const robot::StepCue& c = cues_[std::size_t(cue)];
+      const int hand = c.foot == Foot::Left ? 0 : 1;
+      targets.X_d[hand].translation() += c.hand_offset_m;
+      targets.F_app[hand] = c.F_app;
+      q_start[std::size_t(sim_.robot().jointIndex("torso_1_joint"))] = c.torso_yaw_rad;
+      if (c.hand_offset_m.norm() > 0 || c.torso_yaw_rad != 0) {
+        const robot::ArmIkResult ik = robot::solveArms(sim_.robot(), targets.X_d, q_start);
+        q_start = ik.q;
+      }
+    }
+    targets.q_d = robot::gatherUpperBody(q_start);
+    task_->updTargets() = targets;
+    (void)t;
+  }
+
+  void announce(double t) {
+    while (next_event_ < cues_.size() && t >= cues_[next_event_].cue_onset_s) {
+      const robot::StepCue& c = cues_[next_event_++];
+      const std::string detail = "step=" + std::to_string(c.step_index + 1) + " box_step=" +
+                                 std::to_string(c.box_step) + " hand=" + toString(c.foot) +
+                                 " signals=" + r_.signals;
+      if (p_.leading->signals.hasUpperBodyCue()) r_.events.push_back({t, "robot", "cue", detail});
+      if (!c.speech.empty()) pending_speech_.push_back(c);
+    }
+    while (!pending_speech_.empty() && t >= pending_speech_.front().speech_start_s) {
+      r_.events.push_back({t, "robot", "speech", pending_speech_.front().speech});
+      pending_speech_.erase(pending_speech_.begin());
+    }
+  }
+
+  void stop(double t, int side, double err) {
+    stopped_ = true;
+    r_.safety_stop = true;
+    r_.safety_stop_time_s = t;
+    r_.safety_stop_hand_error_m = err;
+    r_.events.push_back({t, "robot", "safety_stop",
+                         std::string(side == 0 ? "left" : "right") + " hand " +
+                             std::to_string(err) + " m from its target"});
+    wc_.stopAfter(t);
+    switchCue(-1, t);
+    cues_.clear();
+    pending_speech_.clear();
+  }
+
+  coupling::CoSimulation& sim_;
+  robot::WalkingController& wc_;
+  const WalkParams& p_;
+  std::vector<robot::StepCue> cues_;
+  WalkResult& r_;
+  std::unique_ptr<robot::UpperBodyTask> task_;
+  robot::UpperBodyTargets rest_;
+  std::vector<double> rest_q_;
+  std::vector<robot::StepCue> pending_speech_;
+  std::size_t next_event_ = 0;
+  int current_ = -1;
+  bool stopped_ = false;
+};
+
+/// Per-hand interaction figures from the wrist F/T external forces, every tick.
+class HandForceMeter {
+ public:
+  void tick(const robot::RobotSensors& s, double dt) {
+    for (int side = 0; side < 2; ++side) {
+      const double f = s.wrist[side].external_S[1].norm();
+      auto& h = figures_[side];
+      h.peak_force_N = std::max(h.peak_force_N, f);
+      sum_sq_[side] += f * f;
+      if (n_ > 0) h.peak_force_rate_N_per_s = std::max(h.peak_force_rate_N_per_s, std::abs(f - last_[side]) / dt);
+      last_[side] = f;
+    }
+    ++n_;
+  }
+  std::array<HandFigures, 2> figures() const {
+    auto out = figures_;
+    for (int side = 0; side < 2; ++side) out[side].rms_force_N = n_ ? std::sqrt(sum_sq_[side] / n_) : 0;
+    return out;
+  }
+
+ private:
+  std::array<HandFigures, 2> figures_{};
+  std::array<double, 2> sum_sq_{0, 0}, last_{0, 0};
+  long n_ = 0;
+};
+
+/// The trial's plan: the box step with the signals' cues, as many steps as land within the
+/// stepping time.
+robot::LeadingSchedule makeTrialSchedule(const WalkParams& p) {
+  const auto& g = p.walking.gait;
+  const int n = std::max(1, int(std::ceil(p.duration_s / g.step_s)));
+  robot::LeadingSchedule s = robot::scheduleBoxStep(n, *p.leading, g, p.walking.limits);
+  const double t_end = g.start_hold_s + p.duration_s + 1e-9;
+  std::size_t keep = 0;
+  while (keep < s.plan.steps().size() && s.plan.steps()[keep].t_landing <= t_end) ++keep;
+  if (keep < s.plan.steps().size()) s.plan.stopAfter(s.plan.steps()[keep].t_start - 1e-9);
+  s.cues.resize(s.plan.steps().size());
+  return s;
+}
+
+}  // namespace
+
 WalkResult runWalk(std::shared_ptr<const robot::RobotModel> model, const WalkParams& p,
                    const std::function<void(double)>& progress) {
   if (!(p.sample_rate_hz > 0)) throw InputError("sample rate must be > 0");
-  robot::FootstepPlan plan = makePlan(p);
+  if (!(p.safety_deflection_m > 0) || !std::isfinite(p.safety_deflection_m))
+    throw InputError("safety.deflection_m: " + std::to_string(p.safety_deflection_m) + " m must be > 0");
+  std::optional<robot::LeadingSchedule> schedule;
+  if (p.leading) {
+    p.controller.validate();
+    p.posture.validate();
+    schedule = makeTrialSchedule(p);
+  }
+  robot::FootstepPlan plan = schedule ? schedule->plan : makePlan(p);
   coupling::CoSimulation sim(model, p.sim);
   for (const auto& f : p.forces) sim.robot().built().link(f.link);  // unknown link -> InputError
-  sim.placeStanding(initialPosture(sim.robot(), p));
+  std::vector<double> q0 = initialPosture(sim.robot(), p);
+  if (p.leading) q0 = robot::solveOpenPosture(sim.robot(), p.posture, q0);
+  sim.placeStanding(q0);
   robot::WalkingController wc(sim.robot(), plan, p.walking, sim.getState());
 
   WalkResult r;
+  if (p.leading) r.signals = p.leading->signals.name();
   r.com_height_m = wc.comHeight();
   WalkRecorder recorder(sim, wc, p, r);
+  std::unique_ptr<TrialCues> cues;
+  if (schedule) cues = std::make_unique<TrialCues>(sim, wc, p, schedule->cues, r);
+  HandForceMeter meter;
   std::vector<double> q_c = sim.robot().commands(), qdot_c(q_c.size(), 0.0);
   const std::vector<double> q_arms = q_c;
   const int torso_yaw = sim.robot().jointIndex("torso_1_joint");
@@ -268,20 +428,24 @@ WalkResult runWalk(std::shared_ptr<const robot::RobotModel> model, const WalkPar
   const long sample_every = std::max(1L, std::lround(1.0 / (p.sample_rate_hz * dt)));
   const double w_step = 2 * SimTK::Pi / (2 * p.walking.gait.step_s);  // one swing per step
   const auto start = std::chrono::steady_clock::now();
-  long k = 0;
-  for (; k < ticks && !r.fell; ++k) {
+  for (long k = 0; k < ticks && !r.fell && sim.time() < wc.plan().endTime(); ++k) {
     applyForces(sim, p.forces, sim.time(), active);
     sim.advance([&](const robot::RobotSensors& sensors) {
       const double t = sensors.t;
       wc.update(sim.getState(), sensors, q_c, qdot_c);
-      const double phase = std::sin(w_step * t);
-      q_c[torso_yaw] = q_arms[torso_yaw] + p.torso_yaw_amplitude_rad * phase;
-      qdot_c[torso_yaw] = p.torso_yaw_amplitude_rad * w_step * std::cos(w_step * t);
-      for (int e : elbows) {
-        q_c[e] = q_arms[e] + p.elbow_amplitude_rad * phase;
-        qdot_c[e] = p.elbow_amplitude_rad * w_step * std::cos(w_step * t);
+      if (cues) {
+        cues->tick(sensors, q_c, qdot_c);
+      } else {
+        const double phase = std::sin(w_step * t);
+        q_c[torso_yaw] = q_arms[torso_yaw] + p.torso_yaw_amplitude_rad * phase;
+        qdot_c[torso_yaw] = p.torso_yaw_amplitude_rad * w_step * std::cos(w_step * t);
+        for (int e : elbows) {
+          q_c[e] = q_arms[e] + p.elbow_amplitude_rad * phase;
+          qdot_c[e] = p.elbow_amplitude_rad * w_step * std::cos(w_step * t);
+        }
       }
       sim.setCommands(q_c, qdot_c);
+      meter.tick(sensors, dt);
       recorder.tick(sensors, k % sample_every == 0);
       const SimTK::Transform X_WB = sim.robot().findLinkTransformInGround(sim.getState(), ReemcNames::base);
       if (trunkTilt(X_WB.R()) > p.fall_tilt_rad || X_WB.p()[2] < p.fall_base_height_m) {
@@ -293,6 +457,17 @@ WalkResult runWalk(std::shared_ptr<const robot::RobotModel> model, const WalkPar
     if (progress && ticks >= 100 && k % (ticks / 100) == 0) progress(double(k) / ticks);
   }
   recorder.finish();
+  r.hand = meter.figures();
+  if (schedule) {
+    double sum = 0;
+    int n = 0;
+    for (const auto& c : schedule->cues)
+      if (std::size_t(c.step_index) < wc.plan().steps().size()) {
+        sum += wc.plan().steps()[std::size_t(c.step_index)].t_liftoff - c.cue_onset_s;
+        ++n;
+      }
+    r.cue_lead_time_s = n ? sum / n : 0;
+  }
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.duration_s = sim.time();
   r.real_time_factor = r.duration_s / r.wall_time_s;
@@ -326,14 +501,15 @@ std::string csvEscape(const std::string& s) {
 void writeWalkOutputs(const WalkResult& r, const WalkParams& p, const std::string& dir) {
   std::filesystem::create_directories(dir);
   nlohmann::json j;
-  j["signals"] = "NS";
+  j["signals"] = r.signals;
   j["duration_s"] = r.duration_s;
-  j["seed"] = 1;
+  j["seed"] = p.seed;
   j["partner"] = "none";
   j["fell"] = r.fell;
   j["fall_time_s"] = r.fall_time_s ? nlohmann::json(*r.fall_time_s) : nlohmann::json(nullptr);
-  j["safety_stop"] = false;
-  j["safety_stop_time_s"] = nullptr;
+  j["safety_stop"] = r.safety_stop;
+  j["safety_stop_time_s"] =
+      r.safety_stop_time_s ? nlohmann::json(*r.safety_stop_time_s) : nlohmann::json(nullptr);
   j["robot_steps"] = r.robot_steps;
   j["max_landing_error_m"] = r.max_landing_error_m;
   j["max_landing_yaw_error_rad"] = r.max_landing_yaw_error_rad;
@@ -342,12 +518,16 @@ void writeWalkOutputs(const WalkResult& r, const WalkParams& p, const std::strin
   j["max_trunk_tilt_rad"] = r.max_trunk_tilt_rad;
   j["max_stance_slide_m"] = r.max_stance_slide_m;
   j["com_height_m"] = r.com_height_m;
-  j["config"] = {{"walking.step_s", p.walking.gait.step_s},
-                 {"walking.double_support_s", p.walking.gait.double_support_s},
-                 {"walking.swing_height_m", p.walking.gait.swing_height_m},
-                 {"walking.pelvis_height_m", p.walking.pelvis_height_m},
-                 {"walking.stabilizer", p.walking.stabilizer.enabled},
-                 {"trial.duration_s", p.duration_s}};
+  const char* side[2] = {"left", "right"};
+  for (int h = 0; h < 2; ++h)
+    j["hand"][side[h]] = {{"peak_force_N", r.hand[h].peak_force_N},
+                          {"rms_force_N", r.hand[h].rms_force_N},
+                          {"peak_force_rate_N_per_s", r.hand[h].peak_force_rate_N_per_s}};
+  j["cue_lead_time_s"] = r.cue_lead_time_s;
+  j["max_hand_error_m"] = r.max_hand_error_m;
+  nlohmann::json config = nlohmann::json::object();
+  for (const auto& [key, value] : resolvedConfig(p)) config[key] = value;
+  j["config"] = config;
   j["run"] = {{"wall_time_s", r.wall_time_s}, {"real_time_factor", r.real_time_factor}};
   writeAtomically(std::filesystem::path(dir) / "summary.json", j.dump(2) + "\n");
 

@@ -11,6 +11,15 @@ Eigen::Matrix3d toEigen(const SimTK::Rotation& R) {
   return m;
 }
 
+/// Whether `joint_body`'s mobilizer lies on the path from `body` to Ground.
+bool isAncestor(const SimTK::SimbodyMatterSubsystem& matter, SimTK::MobilizedBodyIndex joint_body,
+                SimTK::MobilizedBodyIndex body) {
+  for (SimTK::MobilizedBodyIndex b = body; b != 0;
+       b = matter.getMobilizedBody(b).getParentMobilizedBody().getMobilizedBodyIndex())
+    if (b == joint_body) return true;
+  return false;
+}
+
 }  // namespace
 
 HandKinematics calcHandKinematics(const Robot& robot, const SimTK::State& s, int side) {
@@ -24,24 +33,24 @@ HandKinematics calcHandKinematics(const Robot& robot, const SimTK::State& s, int
   k.X_BH.linear() = toEigen(X_BH.R());
   k.X_BH.translation() = Eigen::Vector3d(X_BH.p()[0], X_BH.p()[1], X_BH.p()[2]);
 
-  // Simbody's frame Jacobian: rows [angular; linear] in Ground, one column per u. The joint
-  // columns are the hand's motion per joint rate with the base held still.
-  SimTK::Matrix J_G;
-  matter.calcFrameJacobian(s, palm.body, palm.X_BL.p(), J_G);
+  // Revolute joints: column = [a x (p_H - p_j); a] with a the joint axis (the mobilizer's
+  // z, Pin convention) and p_j a point on it, zero for joints not between hand and base. This
+  // is Simbody's frame Jacobian restricted to the 16 columns (test_kinematics checks the
+  // same Jacobian against finite differences), at a fraction of calcFrameJacobian's cost.
   const auto& names = upperBodyJointNames();
   const SimTK::Vector& u = s.getU();
+  const Eigen::Vector3d p_H(X_GH.p()[0], X_GH.p()[1], X_GH.p()[2]);
   Eigen::Matrix<double, kUpperBodyJoints, 1> qdot;
   for (int c = 0; c < kUpperBodyJoints; ++c) {
     const JointMobilizer& j = robot.built().joint(names[c]);
-    const int col = matter.getMobilizedBody(j.body).getFirstUIndex(s);
-    Eigen::Vector3d w, v;
-    for (int r = 0; r < 3; ++r) {
-      w[r] = J_G(r, col);
-      v[r] = J_G(3 + r, col);
-    }
-    k.J.block<3, 1>(0, c) = R_BG * v;
-    k.J.block<3, 1>(3, c) = R_BG * w;
-    qdot[c] = u[col];
+    const SimTK::MobilizedBody& mobod = matter.getMobilizedBody(j.body);
+    qdot[c] = u[mobod.getFirstUIndex(s)];
+    if (!isAncestor(matter, j.body, palm.body)) continue;
+    const SimTK::Transform X_GM = mobod.getBodyTransform(s) * mobod.getOutboardFrame(s);
+    const Eigen::Vector3d a(X_GM.z()[0], X_GM.z()[1], X_GM.z()[2]);
+    const Eigen::Vector3d p_j(X_GM.p()[0], X_GM.p()[1], X_GM.p()[2]);
+    k.J.block<3, 1>(0, c) = R_BG * a.cross(p_H - p_j);
+    k.J.block<3, 1>(3, c) = R_BG * a;
   }
   k.V_BH = k.J * qdot;
   return k;

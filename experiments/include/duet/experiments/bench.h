@@ -13,6 +13,7 @@ struct BenchResult {
   double sensor_read_us = 0;        ///< one full sensor read (encoders, IMU, 4 F/T)
   StandingResult standing;          ///< 10 s at 1 kHz control, sensors read every tick
   StandingResult standing_fine;     ///< the same with a 10x smaller integration step
+  double upper_body_tick_us = 0;    ///< one upper-body controller tick (both hands, 16 joints)
   WalkResult walk;                  ///< the 30-s robot-only box step
   WalkResult walk_fine;             ///< the same with a 10x smaller integration step
 };

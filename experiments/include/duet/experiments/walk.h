@@ -2,6 +2,7 @@
 // The robot alone stepping the box step (or any footstep plan) in the contact simulation, with
 // its arms held in a posture: the walking issue's scenario and its figures.
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -9,6 +10,9 @@
 #include <vector>
 
 #include "duet/coupling/simulation.h"
+#include "duet/robot/leading.h"
+#include "duet/robot/open_posture.h"
+#include "duet/robot/upper_body.h"
 #include "duet/robot/walking.h"
 
 namespace duet::experiments {
@@ -34,6 +38,13 @@ struct WalkParams {
   double elbow_amplitude_rad = 0;
   double fall_tilt_rad = 30.0 * SimTK::Pi / 180;  ///< trunk tilt that ends the run
   double fall_base_height_m = 0.5;                ///< base below this ends the run
+  /// A trial (method.md §3-6): the leading signals' cues, the upper-body controller in the
+  /// loop and the safety stop. Without it the arms hold the open posture by position.
+  std::optional<robot::LeadingParams> leading;
+  robot::UpperBodyParams controller = robot::UpperBodyParams::reemcDefaults();
+  robot::OpenPostureParams posture;
+  double safety_deflection_m = 0.15;  ///< safety.deflection_m: hand position error that stops
+  int seed = 1;                       ///< trial.seed (nothing random runs without a partner yet)
 };
 
 struct WalkEvent {
@@ -41,9 +52,21 @@ struct WalkEvent {
   std::string actor, kind, detail;
 };
 
+/// Interaction figures of one hand (wrist F/T, what the environment exerts on the hand).
+struct HandFigures {
+  double peak_force_N = 0, rms_force_N = 0, peak_force_rate_N_per_s = 0;
+};
+
 struct WalkResult {
   bool fell = false;
   std::optional<double> fall_time_s;
+  bool safety_stop = false;
+  std::optional<double> safety_stop_time_s;
+  double safety_stop_hand_error_m = 0;  ///< the error that triggered the stop
+  std::string signals = "NS";
+  std::array<HandFigures, 2> hand;     ///< left, right
+  double cue_lead_time_s = 0;          ///< mean of (lift-off - cue onset) over the steps
+  double max_hand_error_m = 0;         ///< largest hand position error seen by the controller
   int robot_steps = 0;                 ///< landings completed
   double max_landing_error_m = 0;
   double max_landing_yaw_error_rad = 0;

@@ -1,0 +1,165 @@
+#include "duet/experiments/config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <functional>
+#include <sstream>
+
+#include "duet/input_error.h"
+
+namespace duet::experiments {
+
+namespace {
+
+double toNumber(const std::string& key, const std::string& text) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    throw InputError(key + ": '" + text + "' is not a number");
+  }
+  if (used != text.size()) throw InputError(key + ": '" + text + "' is not a number");
+  if (!std::isfinite(v)) throw InputError(key + ": '" + text + "' is not a finite number");
+  return v;
+}
+
+std::string show(double v) {
+  std::ostringstream os;
+  os.precision(12);
+  os << v;
+  return os.str();
+}
+
+struct Key {
+  const char* name;
+  std::function<void(WalkParams&, const std::string& key, const std::string&)> set;
+  std::function<std::string(const WalkParams&)> get;
+};
+
+/// A numeric key bound to a field.
+template <class Field>
+Key number(const char* name, Field field) {
+  return Key{name,
+             [field](WalkParams& p, const std::string& key, const std::string& v) {
+               field(p) = toNumber(key, v);
+             },
+             [field](const WalkParams& p) { return show(field(const_cast<WalkParams&>(p))); }};
+}
+
+const std::vector<Key>& keys() {
+  static const std::vector<Key> table = {
+      number("signal.f_d", [](WalkParams& p) -> double& { return p.leading->f_d_N; }),
+      number("signal.delta_d", [](WalkParams& p) -> double& { return p.leading->delta_d_m; }),
+      number("signal.torso_dq", [](WalkParams& p) -> double& { return p.leading->torso_dq_rad; }),
+      number("safety.deflection_m", [](WalkParams& p) -> double& { return p.safety_deflection_m; }),
+      number("controller.eps_force_N", [](WalkParams& p) -> double& { return p.controller.eps_force_N; }),
+      number("controller.eps_moment_Nm", [](WalkParams& p) -> double& { return p.controller.eps_moment_Nm; }),
+      number("controller.transition_s", [](WalkParams& p) -> double& { return p.controller.transition_s; }),
+      number("controller.gji_min_torso", [](WalkParams& p) -> double& { return p.controller.gji_min_torso; }),
+      number("controller.gji_min_other", [](WalkParams& p) -> double& { return p.controller.gji_min_other; }),
+      Key{"timing.mode",
+          [](WalkParams& p, const std::string&, const std::string& v) {
+            p.leading->mode = robot::parseTimingMode(v);
+          },
+          [](const WalkParams& p) {
+            return std::string(p.leading->mode == robot::TimingMode::Sequential ? "sequential" : "concurrent");
+          }},
+      number("timing.lead_s", [](WalkParams& p) -> double& { return p.leading->lead_s; }),
+      number("timing.cue_motion_s", [](WalkParams& p) -> double& { return p.leading->cue_motion_s; }),
+      number("trial.duration_s", [](WalkParams& p) -> double& { return p.duration_s; }),
+      Key{"trial.seed",
+          [](WalkParams& p, const std::string& key, const std::string& v) {
+            const double x = toNumber(key, v);
+            if (x != std::floor(x) || x < 0 || x > 2147483647.0)
+              throw InputError(key + ": '" + v + "' is not a non-negative integer");
+            p.seed = int(x);
+          },
+          [](const WalkParams& p) { return std::to_string(p.seed); }},
+      number("walking.step_s", [](WalkParams& p) -> double& { return p.walking.gait.step_s; }),
+      number("walking.double_support_s", [](WalkParams& p) -> double& { return p.walking.gait.double_support_s; }),
+      number("walking.pelvis_height_m", [](WalkParams& p) -> double& { return p.walking.pelvis_height_m; }),
+      Key{"walking.stabilizer",
+          [](WalkParams& p, const std::string& key, const std::string& v) {
+            if (v != "on" && v != "off") throw InputError(key + ": '" + v + "' is not on or off");
+            p.walking.stabilizer.enabled = v == "on";
+          },
+          [](const WalkParams& p) { return std::string(p.walking.stabilizer.enabled ? "on" : "off"); }},
+      number("posture.hand_height_m", [](WalkParams& p) -> double& { return p.posture.hand_height_m; }),
+      number("posture.hand_forward_m", [](WalkParams& p) -> double& { return p.posture.hand_forward_m; }),
+      number("posture.hand_lateral_m", [](WalkParams& p) -> double& { return p.posture.hand_lateral_m; }),
+      number("speech.words_per_minute", [](WalkParams& p) -> double& { return p.leading->speech.words_per_minute; }),
+  };
+  return table;
+}
+
+void flatten(const YAML::Node& node, const std::string& prefix,
+             std::vector<std::pair<std::string, std::string>>& out, const std::string& path) {
+  if (node.IsMap()) {
+    for (const auto& kv : node)
+      flatten(kv.second, prefix.empty() ? kv.first.as<std::string>() : prefix + "." + kv.first.as<std::string>(),
+              out, path);
+  } else if (node.IsScalar()) {
+    out.emplace_back(prefix, node.as<std::string>());
+  } else {
+    throw InputError(path + ": " + prefix + ": expected a value or a map");
+  }
+}
+
+}  // namespace
+
+WalkParams defaultTrialParams() {
+  WalkParams p;
+  p.leading = robot::LeadingParams{};
+  return p;
+}
+
+void applySetting(WalkParams& p, const std::string& key, const std::string& value) {
+  if (!p.leading) p.leading = robot::LeadingParams{};
+  for (const Key& k : keys())
+    if (key == k.name) {
+      k.set(p, key, value);
+      return;
+    }
+  throw InputError("unknown configuration key '" + key + "'");
+}
+
+void applySetting(WalkParams& p, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos) throw InputError("--set: '" + assignment + "' is not KEY=VALUE");
+  applySetting(p, assignment.substr(0, eq), assignment.substr(eq + 1));
+}
+
+void applyConfigFile(WalkParams& p, const std::string& path) {
+  YAML::Node doc;
+  try {
+    doc = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw InputError(path + ": cannot open file");
+  } catch (const YAML::Exception& e) {
+    throw InputError(path + ": " + e.what());
+  }
+  if (doc.IsNull()) return;
+  if (!doc.IsMap()) throw InputError(path + ": expected a map of configuration keys");
+  std::vector<std::pair<std::string, std::string>> settings;
+  flatten(doc, "", settings, path);
+  for (const auto& [key, value] : settings) {
+    try {
+      applySetting(p, key, value);
+    } catch (const InputError& e) {
+      throw InputError(path + ": " + e.what());
+    }
+  }
+}
+
+std::map<std::string, std::string> resolvedConfig(const WalkParams& p) {
+  WalkParams copy = p;
+  if (!copy.leading) copy.leading = robot::LeadingParams{};
+  std::map<std::string, std::string> out;
+  for (const Key& k : keys()) out[k.name] = k.get(copy);
+  out["signals"] = copy.leading->signals.name();
+  return out;
+}
+
+}  // namespace duet::experiments

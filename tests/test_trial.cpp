@@ -1,0 +1,195 @@
+// Issue 4's acceptance in the walking contact simulation, robot alone (--partner none): the
+// leading signals HD, HW, TR, the safety stop, the command order, and bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+
+#include "duet/experiments/config.h"
+#include "duet/experiments/walk.h"
+#include "duet/input_error.h"
+#include "duet/robot/upper_body_task.h"
+
+namespace {
+
+using namespace duet;
+using experiments::WalkParams;
+using experiments::WalkResult;
+
+std::shared_ptr<const robot::RobotModel> model() {
+  static auto m = robot::RobotModel::load(robot::defaultRobotUrdf());
+  return m;
+}
+
+WalkParams trial(const std::string& signals, double duration) {
+  WalkParams p = experiments::defaultTrialParams();
+  p.leading->signals = robot::SignalSet::parse(signals);
+  p.duration_s = duration;
+  return p;
+}
+
+int column(const WalkResult& r, const std::string& name) {
+  for (std::size_t i = 0; i < r.columns.size(); ++i)
+    if (r.columns[i] == name) return int(i);
+  throw std::out_of_range(name);
+}
+
+/// The sample nearest to time t.
+const std::vector<double>& at(const WalkResult& r, double t) {
+  std::size_t best = 0;
+  for (std::size_t i = 0; i < r.samples.size(); ++i)
+    if (std::abs(r.samples[i][0] - t) < std::abs(r.samples[best][0] - t)) best = i;
+  return r.samples[best];
+}
+
+Eigen::Vector3d hand(const WalkResult& r, const std::vector<double>& row, int side) {
+  const std::string h = side == 0 ? "left_hand_" : "right_hand_";
+  return {row[column(r, h + "x")], row[column(r, h + "y")], row[column(r, h + "z")]};
+}
+
+std::vector<double> cueOnsets(const WalkResult& r) {
+  std::vector<double> t;
+  for (const auto& e : r.events)
+    if (e.kind == "cue") t.push_back(e.t);
+  return t;
+}
+
+/// The box step's cue directions and hands, steps 1..6 (box_step.md).
+const double kDir[6][2] = {{1, 0}, {1, -1}, {0, -1}, {-1, 0}, {-1, 1}, {0, 1}};
+const int kHand[6] = {0, 1, 0, 1, 0, 1};
+
+TEST(Trial, HandDisplacementMovesTheSteppingSidesHand) {
+  const WalkResult r = runWalk(model(), trial("HD", 9));
+  ASSERT_FALSE(r.fell);
+  const auto& rest = at(r, 1.5);
+  const auto onsets = cueOnsets(r);
+  ASSERT_GE(onsets.size(), 6u);
+  for (int k = 0; k < 6; ++k) {
+    const auto& row = at(r, onsets[k] + 0.9);  // cue settled, during the step
+    const int h = kHand[k];
+    const Eigen::Vector3d d = hand(r, row, h) - hand(r, rest, h);
+    const Eigen::Vector3d want(0.05 * kDir[k][0], 0.05 * kDir[k][1], 0);
+    // 5 cm along each non-zero component (box_step.md), within 5 mm.
+    EXPECT_LT((d - want).norm(), 5e-3) << "step " << k + 1 << " moved " << d.transpose();
+    EXPECT_LT((hand(r, row, 1 - h) - hand(r, rest, 1 - h)).norm(), 5e-3) << "step " << k + 1;
+  }
+}
+
+TEST(Trial, TorsoRotationTurnsTheTorsoAndKeepsTheHands) {
+  const WalkResult r = runWalk(model(), trial("TR", 9));
+  ASSERT_FALSE(r.fell);
+  const auto& rest = at(r, 1.5);
+  const auto onsets = cueOnsets(r);
+  const double yaw[6] = {-0.1, 0.1, 0.0, -0.1, 0.1, 0.0};  // box_step.md TR signs
+  for (int k = 0; k < 6; ++k) {
+    const auto& row = at(r, onsets[k] + 0.9);
+    EXPECT_NEAR(row[column(r, "torso_yaw")], yaw[k], 0.01) << "step " << k + 1;
+    EXPECT_NEAR(row[column(r, "torso_pitch")], rest[column(r, "torso_pitch")], 0.01);
+    for (int h = 0; h < 2; ++h)
+      EXPECT_LT((hand(r, row, h) - hand(r, rest, h)).norm(), 0.01) << "step " << k + 1;
+  }
+}
+
+TEST(Trial, HandWrenchYieldsLinearlyWithTheForce) {
+  std::array<Eigen::Vector3d, 2> moved;
+  const double f_d[2] = {1.5, 0.75};
+  for (int i = 0; i < 2; ++i) {
+    WalkParams p = trial("HW", 2);
+    p.leading->f_d_N = f_d[i];
+    const WalkResult r = runWalk(model(), p);
+    const auto onsets = cueOnsets(r);
+    moved[i] = hand(r, at(r, onsets[0] + 0.9), 0) - hand(r, at(r, 1.5), 0);
+  }
+  // Step 1 cues forward with the left hand: it yields forward, and half the force gives half
+  // the motion (5%: the laws are linear below eps_F, only the walking disturbs the hand).
+  EXPECT_GT(moved[0].x(), 2e-3) << moved[0].transpose();
+  EXPECT_GT(moved[0].x(), 0.57 * moved[0].norm());
+  EXPECT_NEAR(moved[1].norm() / moved[0].norm(), 0.5, 0.025);
+}
+
+TEST(Trial, SafetyStopWhenAHandIsPulledAway) {
+  WalkParams p = trial("NS", 10);
+  // The partner pulls the left hand away: 60 N backward from t = 3 s.
+  p.forces.push_back({robot::ReemcNames::hand[0], SimTK::Vec3(0), SimTK::Vec3(-60, 0, 0), 3.0, 1e9});
+  const WalkResult r = runWalk(model(), p);
+  ASSERT_TRUE(r.safety_stop);
+  EXPECT_FALSE(r.fell);
+  // The stop fires within one control tick of the error crossing 0.15 m: the hand moves at
+  // most ~1.5 mm per 1 ms tick (arm joints' 1.5 rad/s on a ~1 m chain).
+  EXPECT_GT(r.safety_stop_hand_error_m, 0.15);
+  EXPECT_LT(r.safety_stop_hand_error_m, 0.15 + 0.0015);
+  // No new step starts: only the step already in progress may still lift off and land.
+  int liftoffs_after = 0;
+  for (const auto& e : r.events) liftoffs_after += e.kind == "liftoff" && e.t > *r.safety_stop_time_s;
+  EXPECT_LE(liftoffs_after, 1);
+  EXPECT_LE(r.robot_steps, int(*r.safety_stop_time_s - 1.6) + 1);
+  // The robot ends standing: both feet loaded at the end.
+  const auto& last = r.samples.back();
+  EXPECT_GT(last[column(r, "left_fz")], 100);
+  EXPECT_GT(last[column(r, "right_fz")], 100);
+}
+
+TEST(Trial, SequentialOrderDelaysLiftOffByCueAndSpeech) {
+  const WalkResult r = runWalk(model(), trial("HW+SC", 6));
+  const robot::LeadingParams lp;
+  // Measured: each cue onset to the next lift-off event.
+  std::vector<double> onsets = cueOnsets(r), liftoffs;
+  for (const auto& e : r.events)
+    if (e.kind == "liftoff") liftoffs.push_back(e.t);
+  ASSERT_GE(onsets.size(), 2u);
+  const char* words[2] = {"One", "Two"};
+  for (int k = 0; k < 2; ++k) {
+    double next = 1e9;
+    for (double t : liftoffs)
+      if (t > onsets[k] && t < next) next = t;
+    const double expected = lp.cue_motion_s + robot::calcSpeechDuration(words[k], lp.speech) +
+                            robot::GaitParams{}.double_support_s;
+    EXPECT_NEAR(next - onsets[k], expected, 0.03) << "step " << k + 1;  // lift-off detection
+  }
+}
+
+TEST(Trial, ConcurrentCueLeadsLiftOffByLeadTime) {
+  WalkParams p = trial("HD+SD", 4);
+  p.leading->mode = robot::TimingMode::Concurrent;
+  const WalkResult r = runWalk(model(), p);
+  std::vector<double> liftoffs;
+  for (const auto& e : r.events)
+    if (e.kind == "liftoff") liftoffs.push_back(e.t);
+  const auto onsets = cueOnsets(r);
+  ASSERT_GE(onsets.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    double next = 1e9;
+    for (double t : liftoffs)
+      if (t > onsets[k] && t < next) next = t;
+    EXPECT_NEAR(next - onsets[k], p.leading->lead_s, 0.03) << "step " << k + 1;
+  }
+  // Steps keep the step rate.
+  EXPECT_EQ(r.robot_steps, 4);
+}
+
+TEST(Trial, BadInputExitsTwoNamingTheKey) {
+  const std::string out = ::testing::TempDir() + "duet_trial_bad";
+  auto run = [&](const std::string& args, std::string& err) {
+    const std::string cmd = std::string(DUET_CLI) + " trial --out " + out + " " + args +
+                            " > /dev/null 2> " + out + ".err";
+    const int status = std::system(cmd.c_str());
+    std::ifstream in(out + ".err");
+    std::getline(in, err);
+    return WEXITSTATUS(status);
+  };
+  std::string err;
+  EXPECT_EQ(run("--signals HW+XY", err), 2);
+  EXPECT_NE(err.find("--signals"), std::string::npos) << err;
+  EXPECT_EQ(run("--signals HW --set signal.f_d=-1", err), 2);
+  EXPECT_NE(err.find("signal.f_d"), std::string::npos) << err;
+  EXPECT_EQ(run("--signals HD --set signal.delta_d=0.31", err), 2);
+  EXPECT_NE(err.find("signal.delta_d"), std::string::npos) << err;
+  EXPECT_EQ(run("--signals TR --set signal.torso_dq=nan", err), 2);
+  EXPECT_NE(err.find("signal.torso_dq"), std::string::npos) << err;
+  EXPECT_EQ(run("--signals NS --set no.such_key=1", err), 2);
+  EXPECT_NE(err.find("no.such_key"), std::string::npos) << err;
+  EXPECT_FALSE(std::ifstream(out + "/summary.json").good());
+}
+
+}  // namespace
