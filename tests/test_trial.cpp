@@ -108,6 +108,22 @@ TEST(Trial, HandWrenchYieldsLinearlyWithTheForce) {
   EXPECT_NEAR(moved[1].norm() / moved[0].norm(), 0.5, 0.025);
 }
 
+TEST(Trial, ComplianceToAPushWhileWalking) {
+  // 10 N forward on the left palm (above eps_F) for 0.8 s during the box step: the hand yields
+  // along the push, the impedance ramps to 0 over t_t, and 2 s after release it is back.
+  WalkParams p = trial("NS", 8);
+  p.forces.push_back({robot::ReemcNames::hand[0], SimTK::Vec3(0), SimTK::Vec3(10, 0, 0), 3.0, 3.8});
+  const WalkResult r = runWalk(model(), p);
+  ASSERT_FALSE(r.fell);
+  EXPECT_FALSE(r.safety_stop);
+  const WalkResult quiet = runWalk(model(), trial("NS", 8));
+  const Eigen::Vector3d d_push = hand(r, at(r, 3.8), 0) - hand(quiet, at(quiet, 3.8), 0);
+  EXPECT_GT(d_push.x(), 0.01) << d_push.transpose();
+  EXPECT_GT(d_push.x(), 0.57 * d_push.norm()) << d_push.transpose();  // J J^T anisotropy
+  const Eigen::Vector3d d_back = hand(r, at(r, 5.8), 0) - hand(quiet, at(quiet, 5.8), 0);
+  EXPECT_LT(d_back.norm(), 5e-3) << d_back.transpose();
+}
+
 TEST(Trial, SafetyStopWhenAHandIsPulledAway) {
   WalkParams p = trial("NS", 10);
   // The partner pulls the left hand away: 60 N backward from t = 3 s.

@@ -511,6 +511,12 @@ void writeWalkOutputs(const WalkResult& r, const WalkParams& p, const std::strin
   j["safety_stop_time_s"] =
       r.safety_stop_time_s ? nlohmann::json(*r.safety_stop_time_s) : nlohmann::json(nullptr);
   j["robot_steps"] = r.robot_steps;
+  // No partner yet (--partner none): the follower's figures are empty.
+  j["follower_steps"] = 0;
+  j["follower_wrong_steps"] = 0;
+  j["work_on_human_J"] = 0.0;
+  j["comfort_proxy"] = nullptr;
+  j["confidence_proxy"] = nullptr;
   j["max_landing_error_m"] = r.max_landing_error_m;
   j["max_landing_yaw_error_rad"] = r.max_landing_yaw_error_rad;
   j["zmp_in_support_fraction"] = r.zmp_in_support_fraction;
