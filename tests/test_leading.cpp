@@ -63,9 +63,9 @@ TEST(Signals, SequentialOrderDelaysEachStep) {
   for (const StepCue& c : s.cues) {
     const PlannedStep& step = s.plan.steps()[std::size_t(c.step_index)];
     const double speech = calcSpeechDuration(c.speech, p.speech);
-    // cue, then speech, then the step: lift-off = onset + cue + speech + double support.
+    // cue, then speech, then the step: lift-off = onset + cue + speech.
     EXPECT_NEAR(c.speech_start_s - c.cue_onset_s, p.cue_motion_s, 1e-12);
-    EXPECT_NEAR(step.t_liftoff - c.cue_onset_s, p.cue_motion_s + speech + g.double_support_s, 1e-12);
+    EXPECT_NEAR(step.t_liftoff - c.cue_onset_s, p.cue_motion_s + speech, 1e-12);
     EXPECT_NEAR(c.cue_end_s, step.t_landing, 1e-12);
   }
   // Each cycle starts at the previous landing.

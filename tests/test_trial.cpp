@@ -159,8 +159,7 @@ TEST(Trial, SequentialOrderDelaysLiftOffByCueAndSpeech) {
     double next = 1e9;
     for (double t : liftoffs)
       if (t > onsets[k] && t < next) next = t;
-    const double expected = lp.cue_motion_s + robot::calcSpeechDuration(words[k], lp.speech) +
-                            robot::GaitParams{}.double_support_s;
+    const double expected = lp.cue_motion_s + robot::calcSpeechDuration(words[k], lp.speech);
     EXPECT_NEAR(next - onsets[k], expected, 0.03) << "step " << k + 1;  // lift-off detection
   }
 }

@@ -143,7 +143,10 @@ LeadingSchedule scheduleBoxStep(int num_steps, const LeadingParams& p, const Gai
     cues.push_back(cueFor(k, table[std::size_t(k % 6)], p));
     const double cue = p.signals.hasUpperBodyCue() ? p.cue_motion_s : 0.0;
     const double speech = calcSpeechDuration(cues.back().speech, p.speech);
-    pauses.push_back(p.mode == TimingMode::Sequential ? cue + speech : 0.0);
+    // Sequential: the step's lift-off comes cue + speech after the onset; its double support
+    // (the weight shift) runs at the end of that time, or right after the onset without cues.
+    pauses.push_back(p.mode == TimingMode::Sequential ? std::max(0.0, cue + speech - gait.double_support_s)
+                                                      : 0.0);
   }
   FootstepPlan plan = FootstepPlan::boxStep(num_steps, 0.075, gait, limits, pauses);
   for (int k = 0; k < num_steps; ++k) {
@@ -151,7 +154,7 @@ LeadingSchedule scheduleBoxStep(int num_steps, const LeadingParams& p, const Gai
     const PlannedStep& s = plan.steps()[std::size_t(k)];
     const double speech = calcSpeechDuration(c.speech, p.speech);
     if (p.mode == TimingMode::Sequential) {
-      c.cue_onset_s = s.t_start - pauses[std::size_t(k)];
+      c.cue_onset_s = s.t_start - pauses[std::size_t(k)];  // the previous landing (or the start)
       c.speech_start_s = c.cue_onset_s + (p.signals.hasUpperBodyCue() ? p.cue_motion_s : 0.0);
     } else {
       c.cue_onset_s = s.t_liftoff - p.lead_s;

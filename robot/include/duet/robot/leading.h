@@ -79,9 +79,10 @@ struct LeadingSchedule {
 };
 
 /// The box step looped for `num_steps` steps with the signals' cues. Sequential: per step the
-/// upper-body cue (cue_motion_s, if any), then the speech, then the step, so the step starts
-/// cue + speech after the cue onset (method.md §6). Concurrent: steps at the step rate, the cue
-/// starts lead_s before lift-off and the speech with it.
+/// upper-body cue (cue_motion_s, if any), then the speech, then the step (method.md §6): each
+/// cycle starts at the previous landing with the cue onset, and the foot lifts off
+/// max(double support, cue + speech) later, the weight shift running at the end of that time.
+/// Concurrent: steps at the step rate, the cue starts lead_s before lift-off, speech with it.
 /// @throws duet::InputError from LeadingParams::validate() or the plan.
 LeadingSchedule scheduleBoxStep(int num_steps, const LeadingParams& p, const GaitParams& gait = {},
                                 const StepLimits& limits = {});
