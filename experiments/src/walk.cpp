@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -532,7 +533,14 @@ void writeWalkOutputs(const WalkResult& r, const WalkParams& p, const std::strin
   j["cue_lead_time_s"] = r.cue_lead_time_s;
   j["max_hand_error_m"] = r.max_hand_error_m;
   nlohmann::json config = nlohmann::json::object();
-  for (const auto& [key, value] : resolvedConfig(p)) config[key] = value;
+  for (const auto& [key, value] : resolvedConfig(p)) {
+    char* end = nullptr;
+    const double number = std::strtod(value.c_str(), &end);
+    if (!value.empty() && end == value.c_str() + value.size())
+      config[key] = number;  // numbers as numbers, words (modes, signals) as text
+    else
+      config[key] = value;
+  }
   j["config"] = config;
   j["run"] = {{"wall_time_s", r.wall_time_s}, {"real_time_factor", r.real_time_factor}};
   writeAtomically(std::filesystem::path(dir) / "summary.json", j.dump(2) + "\n");
