@@ -29,9 +29,6 @@ std::string capitalised(const char* word) {
   return s;
 }
 
-void requireFinite(const char* key, double v) {
-  if (!std::isfinite(v)) throw InputError(std::string(key) + ": " + std::to_string(v) + " is not a finite number");
-}
 
 }  // namespace
 

@@ -14,6 +14,7 @@ namespace duet::robot {
 
 namespace {
 
+
 constexpr int kArmJoints = 7;
 constexpr int kMaxIterations = 200;
 constexpr double kLambda = 0.05;   ///< DLS damping (m, rad)
@@ -25,18 +26,6 @@ constexpr double kTolRot = 3.14159265358979323846 / 180.0;  ///< converged: rad 
 constexpr double kTight = 1e-10;
 constexpr double kAtLimit = 1e-12;  ///< rad: a joint this close to a bound counts as on it
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
-[[noreturn]] void fail(const std::string& key, const std::string& what) {
-  throw InputError(key + ": " + what);
-}
-void requireFinite(const std::string& key, double v) {
-  if (!std::isfinite(v)) fail(key, num(v) + " is not a finite number");
-}
 
 bool startsWith(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
 
@@ -46,9 +35,9 @@ void OpenPostureParams::validate() const {
   requireFinite("posture.hand_height_m", hand_height_m);
   requireFinite("posture.hand_forward_m", hand_forward_m);
   requireFinite("posture.hand_lateral_m", hand_lateral_m);
-  if (hand_lateral_m < 0) fail("posture.hand_lateral_m", num(hand_lateral_m) + " must be >= 0");
+  if (hand_lateral_m < 0) failInput("posture.hand_lateral_m", formatNumber(hand_lateral_m) + " must be >= 0");
   requireFinite("posture.pelvis_height_m", pelvis_height_m);
-  if (pelvis_height_m <= 0) fail("posture.pelvis_height_m", num(pelvis_height_m) + " must be > 0");
+  if (pelvis_height_m <= 0) failInput("posture.pelvis_height_m", formatNumber(pelvis_height_m) + " must be > 0");
 }
 
 Eigen::Isometry3d openPalmTarget(const OpenPostureParams& p, int side) {
@@ -180,7 +169,7 @@ std::vector<double> solveOpenPosture(const Robot& robot, const OpenPostureParams
       const int i = robot.jointIndex(name);
       if (!std::isfinite(q_legs[std::size_t(i)]))
         throw std::invalid_argument(std::string("solveOpenPosture: q_legs[") + name + "] = " +
-                                    num(q_legs[std::size_t(i)]) + " is not finite");
+                                    formatNumber(q_legs[std::size_t(i)]) + " is not finite");
       q[std::size_t(i)] = q_legs[std::size_t(i)];
     }
 
@@ -208,13 +197,13 @@ std::vector<double> solveOpenPosture(const Robot& robot, const OpenPostureParams
                                        "posture.hand_height_m"};
     const double value[3] = {p.hand_forward_m, p.hand_lateral_m, p.hand_height_m};
     const bool reached = ew.head<3>().norm() <= kTolPos;
-    fail(key[axis], num(value[axis]) + " m " +
+    failInput(key[axis], formatNumber(value[axis]) + " m " +
                         (reached ? "leaves the palms no palm-up, fingers-forward orientation within "
                                    "the arm joint limits"
                                  : "is out of the arms' reach") +
                         " (the " + (worst == 0 ? "left" : "right") + " palm stays " +
-                        num(ew.head<3>().norm()) + " m / " +
-                        num(ew.tail<3>().norm() * 180.0 / SimTK::Pi) + " deg from its target after " +
+                        formatNumber(ew.head<3>().norm()) + " m / " +
+                        formatNumber(ew.tail<3>().norm() * 180.0 / SimTK::Pi) + " deg from its target after " +
                         std::to_string(kMaxIterations) + " iterations)");
   }
   return ik.q;

@@ -13,33 +13,21 @@ namespace duet::robot {
 
 namespace {
 
+
 constexpr std::size_t kEncoderJoints = 30;
 const char* const kAxis[6] = {"x", "y", "z", "rx", "ry", "rz"};
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
-[[noreturn]] void fail(const std::string& key, const std::string& what) {
-  throw InputError(key + ": " + what);
-}
-
-void requireFinite(const std::string& key, double v) {
-  if (!std::isfinite(v)) fail(key, num(v) + " is not a finite number");
-}
 void requireAtLeast(const std::string& key, double v, double lo) {
   requireFinite(key, v);
-  if (v < lo) fail(key, num(v) + " must be >= " + num(lo));
+  if (v < lo) failInput(key, formatNumber(v) + " must be >= " + formatNumber(lo));
 }
 void requirePositive(const std::string& key, double v) {
   requireFinite(key, v);
-  if (v <= 0) fail(key, num(v) + " must be > 0");
+  if (v <= 0) failInput(key, formatNumber(v) + " must be > 0");
 }
 void requireFraction(const std::string& key, double v) {
   requireFinite(key, v);
-  if (v < 0 || v > 1) fail(key, num(v) + " must lie in [0, 1]");
+  if (v < 0 || v > 1) failInput(key, formatNumber(v) + " must lie in [0, 1]");
 }
 
 /// "controller.<field>[<axis>]" for the 6-axis gains, "...[<joint>]" for the joint vectors.
@@ -161,8 +149,8 @@ void UpperBodyParams::validate() const {
     requireFinite(jointKey("lower", k), lower[k]);
     requireFinite(jointKey("upper", k), upper[k]);
     if (lower[k] > upper[k])
-      fail(jointKey("lower", k),
-           num(lower[k]) + " must be <= " + jointKey("upper", k) + " " + num(upper[k]));
+      failInput(jointKey("lower", k),
+           formatNumber(lower[k]) + " must be <= " + jointKey("upper", k) + " " + formatNumber(upper[k]));
   }
 }
 
@@ -193,8 +181,8 @@ UpperBodyController::UpperBodyController(UpperBodyParams p, const UpperBodyVecto
   for (int k = 0; k < kUpperBodyJoints; ++k)
     if (!std::isfinite(q_c0[k]) || q_c0[k] < p_.lower[k] || q_c0[k] > p_.upper[k])
       throw std::invalid_argument(std::string("UpperBodyController: q_c0[") +
-                                  upperBodyJointNames()[std::size_t(k)] + "] = " + num(q_c0[k]) +
-                                  " rad outside [" + num(p_.lower[k]) + ", " + num(p_.upper[k]) +
+                                  upperBodyJointNames()[std::size_t(k)] + "] = " + formatNumber(q_c0[k]) +
+                                  " rad outside [" + formatNumber(p_.lower[k]) + ", " + formatNumber(p_.upper[k]) +
                                   "]");
   for (auto& hand : k_ramp_) hand.fill(GainRamp(1.0, p_.transition_s));
   gji_ramp_.fill(GainRamp(1.0, p_.transition_s));
@@ -205,7 +193,7 @@ void UpperBodyController::requireFiniteInputs(double t, const std::array<HandInp
                                               const UpperBodyVector& qdot_tilde) {
   auto bad = [&](const std::string& what) {
     throw std::invalid_argument("UpperBodyController::step: " + what + " is not finite at t = " +
-                                num(t) + " s");
+                                formatNumber(t) + " s");
   };
   if (!std::isfinite(t)) bad("t");
   const char* side[2] = {"left", "right"};
