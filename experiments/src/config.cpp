@@ -48,6 +48,32 @@ Key number(const char* name, Field field) {
              [field](const WalkParams& p) { return show(field(const_cast<WalkParams&>(p))); }};
 }
 
+using robot::Vector6d;
+
+/// Three entries of a 6-vector gain (forces/linear from 0, moments/angular from 3) set together.
+template <class Field>
+Key blockKey(const char* name, Field field, int first) {
+  return Key{name,
+             [field, first](WalkParams& p, const std::string& key, const std::string& v) {
+               const double x = toNumber(key, v);
+               if (x < 0) throw InputError(key + ": '" + v + "' must be >= 0");
+               field(p).template segment<3>(first).setConstant(x);
+             },
+             [field, first](const WalkParams& p) { return show(field(const_cast<WalkParams&>(p))[first]); }};
+}
+
+/// A gain on every upper-body joint.
+template <class Field>
+Key jointsKey(const char* name, Field field) {
+  return Key{name,
+             [field](WalkParams& p, const std::string& key, const std::string& v) {
+               const double x = toNumber(key, v);
+               if (x < 0) throw InputError(key + ": '" + v + "' must be >= 0");
+               field(p).setConstant(x);
+             },
+             [field](const WalkParams& p) { return show(field(const_cast<WalkParams&>(p))[0]); }};
+}
+
 const std::vector<Key>& keys() {
   static const std::vector<Key> table = {
       number("signal.f_d", [](WalkParams& p) -> double& { return p.leading->f_d_N; }),
@@ -59,6 +85,14 @@ const std::vector<Key>& keys() {
       number("controller.transition_s", [](WalkParams& p) -> double& { return p.controller.transition_s; }),
       number("controller.gji_min_torso", [](WalkParams& p) -> double& { return p.controller.gji_min_torso; }),
       number("controller.gji_min_other", [](WalkParams& p) -> double& { return p.controller.gji_min_other; }),
+      blockKey("controller.G_T_force", [](WalkParams& p) -> Vector6d& { return p.controller.G_T; }, 0),
+      blockKey("controller.G_T_moment", [](WalkParams& p) -> Vector6d& { return p.controller.G_T; }, 3),
+      blockKey("controller.K_PT_linear", [](WalkParams& p) -> Vector6d& { return p.controller.K_PT; }, 0),
+      blockKey("controller.K_PT_angular", [](WalkParams& p) -> Vector6d& { return p.controller.K_PT; }, 3),
+      blockKey("controller.K_DT_linear", [](WalkParams& p) -> Vector6d& { return p.controller.K_DT; }, 0),
+      blockKey("controller.K_DT_angular", [](WalkParams& p) -> Vector6d& { return p.controller.K_DT; }, 3),
+      jointsKey("controller.K_PJ", [](WalkParams& p) -> robot::UpperBodyVector& { return p.controller.K_PJ; }),
+      jointsKey("controller.K_DJ", [](WalkParams& p) -> robot::UpperBodyVector& { return p.controller.K_DJ; }),
       Key{"timing.mode",
           [](WalkParams& p, const std::string&, const std::string& v) {
             p.leading->mode = robot::parseTimingMode(v);
