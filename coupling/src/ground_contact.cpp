@@ -90,14 +90,6 @@ std::vector<Vec3> GroundContact::findBoxCornersInGround(const SimTK::State& s, i
   return out;
 }
 
-int GroundContact::findCornersInContact(const SimTK::State& s, int i) const {
-  const Box& b = boxes_.at(i);
-  const SimTK::MobilizedBody& body = matter_.getMobilizedBody(b.body);
-  int n = 0;
-  for (const Corner& c : b.corners) n += body.findStationLocationInGround(s, c.p_B)[2] < 0;
-  return n;
-}
-
 void GroundContact::commitStep(const SimTK::State& s) {
   for (Box& b : boxes_)
     for (Corner& c : b.corners) {

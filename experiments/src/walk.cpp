@@ -110,9 +110,8 @@ std::vector<double> initialPosture(const robot::Robot& robot, const WalkParams& 
 
 class WalkRecorder {
  public:
-  WalkRecorder(const coupling::CoSimulation& sim, const robot::WalkingController& wc,
-               const WalkParams& p, WalkResult& r)
-      : sim_(sim), wc_(wc), p_(p), r_(r) {
+  WalkRecorder(const coupling::CoSimulation& sim, const robot::WalkingController& wc, WalkResult& r)
+      : sim_(sim), wc_(wc), r_(r) {
     r_.columns = {"t",           "left_hand_x", "left_hand_y", "left_hand_z", "right_hand_x",
                   "right_hand_y", "right_hand_z", "left_ft_fx",  "left_ft_fy",  "left_ft_fz",
                   "right_ft_fx", "right_ft_fy", "right_ft_fz", "torso_yaw",   "torso_pitch",
@@ -221,7 +220,6 @@ class WalkRecorder {
   static constexpr double kLandingN = 30, kLiftoffN = 5;
   const coupling::CoSimulation& sim_;
   const robot::WalkingController& wc_;
-  const WalkParams& p_;
   WalkResult& r_;
   int torso_[2] = {0, 0};
   long samples_ = 0, inside_ = 0;
@@ -413,7 +411,7 @@ WalkResult runWalk(std::shared_ptr<const robot::RobotModel> model, const WalkPar
   WalkResult r;
   if (p.leading) r.signals = p.leading->signals.name();
   r.com_height_m = wc.comHeight();
-  WalkRecorder recorder(sim, wc, p, r);
+  WalkRecorder recorder(sim, wc, r);
   std::unique_ptr<TrialCues> cues;
   if (schedule) cues = std::make_unique<TrialCues>(sim, wc, p, schedule->cues, r);
   HandForceMeter meter;

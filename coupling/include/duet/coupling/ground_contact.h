@@ -33,8 +33,6 @@ class GroundContact : public SimTK::Force::Custom::Implementation {
   SimTK::SpatialVec calcBoxWrenchInGround(const SimTK::State& s, int box) const;
   /// The 8 corners of box i in Ground (Position stage).
   std::vector<SimTK::Vec3> findBoxCornersInGround(const SimTK::State& s, int box) const;
-  /// Number of corners of box i currently below the ground plane (Position stage).
-  int findCornersInContact(const SimTK::State& s, int box) const;
   /// Accepts the anchors implied by the last force evaluation, which must have been at the
   /// state `s` (call once per step, after the forces for `s` were used). Corners off the
   /// ground lose their anchors.
