@@ -403,8 +403,11 @@ WalkResult runWalk(std::shared_ptr<const robot::RobotModel> model, const WalkPar
   robot::FootstepPlan plan = schedule ? schedule->plan : makePlan(p);
   coupling::CoSimulation sim(model, p.sim);
   for (const auto& f : p.forces) sim.robot().built().link(f.link);  // unknown link -> InputError
-  std::vector<double> q0 = initialPosture(sim.robot(), p);
-  if (p.leading) q0 = robot::solveOpenPosture(sim.robot(), p.posture, q0);
+  // Arms in the open position (palms up, forearms forward), held by position in a walk and by
+  // the upper-body controller in a trial.
+  p.posture.validate();
+  const std::vector<double> q0 =
+      robot::solveOpenPosture(sim.robot(), p.posture, initialPosture(sim.robot(), p));
   sim.placeStanding(q0);
   robot::WalkingController wc(sim.robot(), plan, p.walking, sim.getState());
 
