@@ -1,6 +1,7 @@
 # The follower's anthropometry (de Leva 1996 segment parameters); the body builds on it.
 add_library(duet_human
-  src/anthropometry.cpp)
+  src/anthropometry.cpp
+  src/body.cpp)
 add_library(duet::human ALIAS duet_human)
 target_include_directories(duet_human PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -172,10 +172,10 @@ TEST(BadInput, MovingLinkWithoutInertialRejectedByBuilder) {
                       {path, "upper_link", "no mass"});
 }
 
-/// REEM-C with head_1_link's <inertial> removed (head_1_link moves and has no fixed children).
+/// REEM-C with leg_left_5_link's <inertial> removed (leg_left_5_link moves and has no fixed children).
 std::string reemcWithoutHeadInertial() {
   std::string xml = readText(duet::robot::defaultRobotUrdf());
-  const std::size_t link = xml.find("<link name=\"head_1_link\">");
+  const std::size_t link = xml.find("<link name=\"leg_left_5_link\">");
   const std::size_t end = xml.find("</link>", link);
   const std::size_t begin = xml.find("<inertial>", link);
   const std::size_t stop = xml.find("</inertial>", begin);
@@ -185,20 +185,20 @@ std::string reemcWithoutHeadInertial() {
 
 TEST(BadInput, ReemcMovingLinkWithoutInertial) {
   const std::string xml = reemcWithoutHeadInertial();
-  ASSERT_FALSE(xml.empty()) << "head_1_link's <inertial> not found in the model";
+  ASSERT_FALSE(xml.empty()) << "leg_left_5_link's <inertial> not found in the model";
   TempDir dir;
   const std::string path = (dir.path() / "reemc_no_head_inertial.urdf").string();
   std::ofstream(path) << xml;
 
   const auto model = RobotModel::load(path);  // the loader and the REEM-C check accept it
-  ASSERT_FALSE(model->urdf().link("head_1_link").has_inertial);
+  ASSERT_FALSE(model->urdf().link("leg_left_5_link").has_inertial);
   SimTK::MultibodySystem system;
   SimTK::SimbodyMatterSubsystem matter(system);
   expectOneLineNaming(inputErrorOf([&] {
                         duet::robot::buildMultibody(model->urdf(), matter, model->buildOptions());
                       }),
-                      {path, "head_1_link", "no mass"});
-  expectCliRejects(runCli({"model", "--urdf", path, "--json"}), {path, "head_1_link", "no mass"});
+                      {path, "leg_left_5_link", "no mass"});
+  expectCliRejects(runCli({"model", "--urdf", path, "--json"}), {path, "leg_left_5_link", "no mass"});
 }
 
 /// A valid URDF that is not REEM-C: UrdfModel accepts it, RobotModel names the missing link.

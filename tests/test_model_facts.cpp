@@ -100,3 +100,29 @@ TEST(ModelFacts, ModelSummaryMatchesTheAssembly) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ModelFacts, HeadJointsAreWeldedInTheAssembly) {
+  // The study holds the head fixed: the assembly welds head_1/2 at 0. Mass and zero-pose COM
+  // must equal those of the unlocked tree.
+  ZeroPose welded(duet::robot::MassModel::Paper);
+  EXPECT_EQ(welded.matter.getNumMobilities(), 28);
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter(system);
+  duet::robot::BuildOptions options;
+  options.weld_root = true;
+  duet::robot::buildMultibody(welded.model->urdf(), matter, options);
+  system.realizeTopology();
+  SimTK::State s = system.getDefaultState();
+  system.realize(s, SimTK::Stage::Position);
+  EXPECT_EQ(matter.getNumMobilities(), 30);
+  EXPECT_NEAR(matter.calcSystemMass(s), welded.matter.calcSystemMass(welded.state), 1e-12);
+  EXPECT_LT((matter.calcSystemMassCenterLocationInGround(s) -
+             welded.matter.calcSystemMassCenterLocationInGround(welded.state)).norm(), 1e-12);
+  const auto q = welded.robot.getJointPositions(welded.state);
+  EXPECT_EQ(q[welded.robot.jointIndex("head_1_joint")], 0.0);
+  EXPECT_TRUE(welded.robot.built().joint("head_2_joint").locked);
+}
+
+}  // namespace

@@ -549,7 +549,7 @@ TEST(UpperBodyController, JacobianTransposeIsVirtualWorkOnReemc) {
   SimTK::State s = w.state;
   w.robot.setJointPositions(s, q);
   w.system.realize(s, SimTK::Stage::Position);
-  ASSERT_EQ(w.matter.getNumMobilities(), 30);  // welded base: every u is a joint
+  ASSERT_EQ(w.matter.getNumMobilities(), 28);  // welded base: every u is a joint (head welded)
 
   std::vector<int> u_index, q_index;
   for (int k = 0; k < kUpperBodyJoints; ++k) {

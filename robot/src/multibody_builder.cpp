@@ -90,10 +90,16 @@ class Builder {
     group.emplace_back(&model_.link(link), X_BL);
     for (const UrdfJoint* j : model_.childJoints(link)) {
       if (excluded(j->child)) continue;
-      if (j->kind == JointKind::Fixed)
+      if (j->kind == JointKind::Fixed) {
         collectRigidGroup(j->child, X_BL * j->X_PJ, group, moving);
-      else
+      } else if (options_.locked_joints.count(j->name)) {
+        // Welded at its zero position: the child joins this body, the joint keeps its limits.
+        by_name_[j->name] = JointMobilizer{j->name, j->kind, SimTK::MobilizedBodyIndex(),
+                                           j->lower, j->upper, j->velocity, j->effort, true};
+        collectRigidGroup(j->child, X_BL * j->X_PJ, group, moving);
+      } else {
         moving.push_back(j);
+      }
     }
   }
 
@@ -177,6 +183,12 @@ BuiltMultibody buildMultibody(const UrdfModel& model, SimTK::SimbodyMatterSubsys
   for (const auto& l : options.excluded_links)
     if (!model.hasLink(l))
       throw InputError(model.sourceName() + ": cannot exclude unknown link '" + l + "'");
+  for (const auto& name : options.locked_joints) {
+    bool moving = false;
+    for (const auto& j : model.joints()) moving |= j.name == name && j.kind != JointKind::Fixed;
+    if (!moving)
+      throw InputError(model.sourceName() + ": cannot lock '" + name + "': no such moving joint");
+  }
   return Builder(model, matter, options).build();
 }
 

@@ -69,6 +69,7 @@ std::shared_ptr<const RobotModel> RobotModel::load(const std::string& path, Mass
 BuildOptions RobotModel::buildOptions() const {
   BuildOptions o;
   if (mass_model_ == MassModel::Urdf) o.excluded_links.insert(ReemcNames::payload);
+  for (const char* j : ReemcNames::head_joints) o.locked_joints.insert(j);
   return o;
 }
 
@@ -120,6 +121,7 @@ Robot::Robot(std::shared_ptr<const RobotModel> model, SimTK::SimbodyMatterSubsys
   for (int i = 0; i < n; ++i) {
     const JointMobilizer& j = built_.joint(ReemcNames::joints()[i]);
     joint_bodies_.push_back(j.body);
+    if (j.locked) continue;  // welded: no servo, reads 0
     SimTK::MobilizedBody& mobod = matter.updMobilizedBody(j.body);
     auto* servoImpl = new JointServo(q_c, qdot_c, i, servo);
     servoImpl->bind(&matter.getMobilizedBody(j.body));
@@ -161,6 +163,10 @@ SimTK::Transform Robot::findLinkTransformInGround(const SimTK::State& s,
 const std::vector<Robot::Slot>& Robot::jointSlots(const SimTK::State& s) const {
   if (joint_slots_.empty())  // fixed once the Model stage is realized
     for (auto b : joint_bodies_) {
+      if (!b.isValid()) {
+        joint_slots_.push_back(Slot{-1, -1});
+        continue;
+      }
       const auto& mobod = matter_.getMobilizedBody(b);
       joint_slots_.push_back(Slot{mobod.getFirstQIndex(s), mobod.getFirstUIndex(s)});
     }
@@ -171,13 +177,14 @@ std::vector<double> Robot::getJointPositions(const SimTK::State& s) const {
   std::vector<double> q;
   q.reserve(joint_bodies_.size());
   const SimTK::Vector& all = s.getQ();
-  for (const Slot& slot : jointSlots(s)) q.push_back(all[slot.q]);
+  for (const Slot& slot : jointSlots(s)) q.push_back(slot.q < 0 ? 0.0 : all[slot.q]);
   return q;
 }
 
 void Robot::setJointPositions(SimTK::State& s, const std::vector<double>& q) const {
   if (q.size() != joint_bodies_.size()) throw std::invalid_argument("setJointPositions: size");
   for (std::size_t i = 0; i < q.size(); ++i) {
+    if (!joint_bodies_[i].isValid()) continue;  // locked at 0
     const auto& mobod = matter_.getMobilizedBody(joint_bodies_[i]);
     mobod.setOneQ(s, 0, q[i]);
     mobod.setOneU(s, 0, 0.0);
@@ -204,7 +211,7 @@ RobotSensors Robot::readSensors(const SimTK::State& s,
   r.q = getJointPositions(s);
   r.qdot.reserve(joint_bodies_.size());
   const SimTK::Vector& u = s.getU();
-  for (const Slot& slot : jointSlots(s)) r.qdot.push_back(u[slot.u]);
+  for (const Slot& slot : jointSlots(s)) r.qdot.push_back(slot.u < 0 ? 0.0 : u[slot.u]);
   const SimTK::Vec3 g_G(0, 0, -kGravity);
   r.imu = readImu(matter_, s, imu_, A_GB, g_G);
   const auto& applied = system().getRigidBodyForces(s, SimTK::Stage::Dynamics);
@@ -227,7 +234,7 @@ std::vector<double> Robot::calcServoTorques(const SimTK::State& s, const SimTK::
                                                udot, tau_u);
   std::vector<double> tau;
   tau.reserve(joint_bodies_.size());
-  for (const Slot& slot : jointSlots(s)) tau.push_back(tau_u[slot.u]);
+  for (const Slot& slot : jointSlots(s)) tau.push_back(slot.u < 0 ? 0.0 : tau_u[slot.u]);
   return tau;
 }
 

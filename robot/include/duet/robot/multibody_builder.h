@@ -19,6 +19,7 @@ struct BuildOptions {
   bool weld_root = false;             ///< root welded to Ground instead of a Free mobilizer
   SimTK::Transform X_GR;              ///< root pose when welded (or the Free q = 0 pose)
   std::set<std::string> excluded_links;  ///< leaf links left out (with their subtrees)
+  std::set<std::string> locked_joints;   ///< moving joints welded at q = 0 (merged like fixed)
   bool add_visuals = true;            ///< body decorations from <visual>
 };
 
@@ -34,6 +35,7 @@ struct JointMobilizer {
   JointKind kind = JointKind::Revolute;
   SimTK::MobilizedBodyIndex body;  ///< the child body; its mobilizer has exactly one q and u
   double lower = 0, upper = 0, velocity = 0, effort = 0;
+  bool locked = false;             ///< welded at q = 0 (BuildOptions::locked_joints): no body
 };
 
 /// A contact shape found on a link, posed on its Simbody body. X_BS as in Shape.
@@ -48,7 +50,7 @@ struct BodyShape {
 struct BuiltMultibody {
   SimTK::MobilizedBodyIndex root;
   std::map<std::string, LinkFrame> links;
-  std::vector<JointMobilizer> joints;       ///< moving joints in URDF file order
+  std::vector<JointMobilizer> joints;       ///< moving joints in URDF file order (locked too)
   std::map<std::string, int> joint_index;   ///< name -> index into `joints`
   std::vector<BodyShape> collisions;
   double mass = 0;                          ///< kg, of what was built

@@ -38,6 +38,8 @@ struct ReemcNames {
   /// Joints whose mobilizer carries each sensor's wrench (as Gazebo's F/T plugin does).
   static constexpr const char* ankle_joint[2] = {"leg_left_6_joint", "leg_right_6_joint"};
   static constexpr const char* wrist_joint[2] = {"arm_left_7_joint", "arm_right_7_joint"};
+  /// Held fixed in the study (method.md §1): welded at 0 in the simulation.
+  static constexpr const char* head_joints[2] = {"head_1_joint", "head_2_joint"};
   /// Each leg hip yaw, hip roll, hip pitch, knee, ankle pitch, ankle roll (left, right).
   static constexpr const char* leg_joints[2][6] = {
       {"leg_left_1_joint", "leg_left_2_joint", "leg_left_3_joint", "leg_left_4_joint",
@@ -113,7 +115,7 @@ class Robot {
   };
   ForceTorqueSensor makeForceTorque(const char* joint, const char* frame) const;
   struct Slot {
-    int q, u;  ///< the joint's entries in the state's q and u
+    int q, u;  ///< the joint's entries in the state's q and u; -1 for a locked joint
   };
   const std::vector<Slot>& jointSlots(const SimTK::State& s) const;
   const SimTK::MultibodySystem& system() const;
