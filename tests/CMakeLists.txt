@@ -33,6 +33,7 @@ add_dependencies(test_trial duet)
 duet_test(test_upper_body_coupled)
 duet_test(test_upper_body)
 duet_test(test_open_posture)
+duet_test(test_human_body)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/helper_tests.cmake OPTIONAL)
 
