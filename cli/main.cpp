@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <string>
 
@@ -11,6 +13,7 @@
 #include "duet/experiments/config.h"
 #include "duet/experiments/standing.h"
 #include "duet/experiments/walk.h"
+#include "duet/human/body.h"
 #include "duet/constants.h"
 #include "duet/input_error.h"
 #include "duet/robot/robot.h"
@@ -214,6 +217,39 @@ int runWalk(const ModelOptions& o, const WalkOptions& w) {
   return 0;
 }
 
+struct HumanOptions {
+  double height = 1.70, mass = 65;
+  std::string sex = "female";
+  bool json = false;
+  std::string urdf;
+};
+
+/// Writes text to path through a temporary name, so no partial file is left behind.
+void writeFileAtomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw duet::InputError("--urdf: cannot write '" + path + "'");
+    out << text;
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw duet::InputError("--urdf: cannot write '" + path + "'");
+}
+
+int runHuman(const HumanOptions& h) {
+  duet::human::HumanParams p{h.height, h.mass, duet::human::parseSex(h.sex)};
+  p.validate();
+  const auto body = duet::human::HumanBody::build(p);
+  if (!h.urdf.empty()) writeFileAtomically(h.urdf, body.toUrdf());
+  if (h.json)
+    std::cout << body.toJson() << "\n";
+  else
+    std::cout << "human " << p.height_m << " m, " << body.totalMass() << " kg, "
+              << body.segments().size() << " segments, " << body.countRevoluteJoints()
+              << " revolute joints\n";
+  return 0;
+}
+
 struct TrialOptions {
   std::string signals;
   std::string partner = "none";
@@ -261,6 +297,14 @@ int main(int argc, char** argv) {
   addModelOptions(model, model_options);
   bool as_json = false;
   model->add_flag("--json", as_json, "print the summary as JSON");
+
+  auto* human = app.add_subcommand("human", "build the follower's body from anthropometry (de Leva 1996)");
+  HumanOptions human_options;
+  human->add_option("--height", human_options.height, "stature, m")->capture_default_str();
+  human->add_option("--mass", human_options.mass, "body mass, kg")->capture_default_str();
+  human->add_option("--sex", human_options.sex, "male or female")->capture_default_str();
+  human->add_flag("--json", human_options.json, "print the segments as JSON");
+  human->add_option("--urdf", human_options.urdf, "also write the body as a URDF file");
 
   auto* stand = app.add_subcommand("stand", "the robot stands on the ground holding a posture");
   addModelOptions(stand, model_options);
@@ -321,6 +365,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*model) return runModel(model_options, as_json);
+    if (*human) return runHuman(human_options);
     if (*stand) return runStand(model_options, duration);
     if (*bench) return runBench(model_options, bench_duration, bench_walk);
     if (*walk) return runWalk(model_options, walk_options);

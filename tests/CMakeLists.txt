@@ -34,6 +34,7 @@ duet_test(test_upper_body_coupled)
 duet_test(test_upper_body)
 duet_test(test_open_posture)
 duet_test(test_human_body)
+add_dependencies(test_human_body duet)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/helper_tests.cmake OPTIONAL)
 

@@ -1,6 +1,10 @@
 // The follower's body built from de Leva (1996): masses, lengths, COM, URDF export, bad input.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+
 #include <Simbody.h>
 
 #include <cmath>
@@ -217,6 +221,29 @@ TEST(HumanBody, BadInputNamesTheKey) {
   // Bounds are inclusive.
   EXPECT_NO_THROW(HumanBody::build({1.2, 30, Sex::Female}));
   EXPECT_NO_THROW(HumanBody::build({2.2, 200, Sex::Male}));
+}
+
+}  // namespace
+
+namespace {
+
+TEST(HumanCli, JsonAndUrdfOrExitTwo) {
+  const std::string dir = ::testing::TempDir();
+  const std::string urdf = dir + "duet_human_cli.urdf", out = dir + "duet_human_cli.json";
+  const std::string ok = std::string(DUET_CLI) + " human --height 1.70 --mass 65 --sex female --json --urdf " +
+                         urdf + " > " + out;
+  ASSERT_EQ(WEXITSTATUS(std::system(ok.c_str())), 0);
+  std::ifstream json(out);
+  std::string text((std::istreambuf_iterator<char>(json)), std::istreambuf_iterator<char>());
+  for (const char* key : {"\"height_m\"", "\"total_mass_kg\"", "\"sex\"", "\"segments\""})
+    EXPECT_NE(text.find(key), std::string::npos) << key;
+  EXPECT_TRUE(std::ifstream(urdf).good());
+  const std::string bad = std::string(DUET_CLI) + " human --height 3.1 --mass 65 --sex male > /dev/null 2> " + out;
+  EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2);
+  std::ifstream err(out);
+  std::string line;
+  std::getline(err, line);
+  EXPECT_NE(line.find("--height"), std::string::npos) << line;
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 #include "duet/human/body.h"
 
+#include <charconv>
 #include <cmath>
-#include <locale>
 #include <map>
 #include <numeric>
 #include <sstream>
@@ -36,12 +36,11 @@ constexpr double kHeelBehindAnkle = 0.2;
 // Winter 2009 Table 4.1 averages).
 constexpr double kDensity = 1050.0;
 
+// Shortest text that reads back as the same double (locale-independent).
 std::string fmt(double v) {
-  std::ostringstream out;
-  out.imbue(std::locale::classic());
-  out.precision(17);
-  out << v;
-  return out.str();
+  char buf[32];
+  const auto result = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, result.ptr);
 }
 std::string fmt3(const Eigen::Vector3d& v) {
   return fmt(v.x()) + " " + fmt(v.y()) + " " + fmt(v.z());
@@ -455,7 +454,7 @@ std::string HumanBody::toUrdf() const {
 
 std::string HumanBody::toJson() const {
   std::ostringstream out;
-  out << "{\"height_m\": " << fmt(params_.height_m) << ", \"total_mass_kg\": " << fmt(totalMass())
+  out << "{\"height_m\": " << fmt(params_.height_m) << ", \"total_mass_kg\": " << fmt(params_.mass_kg)  // == totalMass() (tested, 1e-9)
       << ", \"sex\": " << jsonString(toString(params_.sex)) << ", \"segments\": [";
   for (std::size_t i = 0; i < segments_.size(); ++i) {
     const BodySegment& s = segments_[i];
