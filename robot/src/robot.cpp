@@ -121,6 +121,8 @@ Robot::Robot(std::shared_ptr<const RobotModel> model, SimTK::SimbodyMatterSubsys
   for (int i = 0; i < n; ++i) {
     const JointMobilizer& j = built_.joint(ReemcNames::joints()[i]);
     joint_bodies_.push_back(j.body);
+    lower_.push_back(j.lower);
+    upper_.push_back(j.upper);
     if (j.locked) continue;  // welded: no servo, reads 0
     SimTK::MobilizedBody& mobod = matter.updMobilizedBody(j.body);
     auto* servoImpl = new JointServo(q_c, qdot_c, i, servo);
@@ -197,8 +199,7 @@ void Robot::setCommands(SimTK::State& s, const std::vector<double>& q_c,
     throw std::invalid_argument("Robot::setCommands: expected " +
                                 std::to_string(joint_bodies_.size()) + " joints");
   for (std::size_t i = 0; i < q_c.size(); ++i) {
-    const JointMobilizer& j = built_.joints[built_.joint_index.at(ReemcNames::joints()[i])];
-    commands_->q[i] = SimTK::clamp(j.lower, q_c[i], j.upper);
+    commands_->q[i] = SimTK::clamp(lower_[i], q_c[i], upper_[i]);
     commands_->qdot[i] = qdot_c.empty() ? 0.0 : qdot_c[i];
   }
   s.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);

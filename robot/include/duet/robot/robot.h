@@ -125,6 +125,7 @@ class Robot {
   BuiltMultibody built_;
   std::shared_ptr<Commands> commands_;
   std::vector<SimTK::MobilizedBodyIndex> joint_bodies_;  ///< encoder order
+  std::vector<double> lower_, upper_;                     ///< position limits, encoder order
   mutable std::vector<Slot> joint_slots_;                 ///< filled on first use
   ImuSensor imu_;
   std::array<ForceTorqueSensor, 2> ankle_, wrist_;
