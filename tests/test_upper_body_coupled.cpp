@@ -90,6 +90,36 @@ TEST(UpperBodyCoupled, YieldsToAPushThenReturns) {
   EXPECT_LT((w.handInBase(0) - target).norm(), 5e-3);  // back within 2 s (5 mm)
 }
 
+// A forearm resting on the palm from the start (6 N forward, 3 N down: the follower's settled
+// hold, |f| = 6.7 N > eps_F) is a load, not a push: the tare at 1.5 s takes it off F_m, so
+// the arm that had yielded to it returns to its target; without the tare it keeps yielding.
+double driftAfterRestingLoad(double tare_window_s, Eigen::Vector3d* bias_f) {
+  StandingWithArms w;
+  robot::UpperBodyParams p = robot::UpperBodyParams::reemcDefaults();
+  p.ft_tare_window_s = tare_window_s;
+  w.task = std::make_unique<robot::UpperBodyTask>(w.sim.robot(), p, w.sim.getState());
+  const Eigen::Vector3d target = w.handInBase(0);
+  w.sim.setExternalForce(ReemcNames::hand[0], SimTK::Vec3(0), SimTK::Vec3(6, 0, -3));
+  w.run(4.0, [] {});
+  if (bias_f) *bias_f = w.task->wrenchBias()[0].head<3>();
+  return (w.handInBase(0) - target).norm();
+}
+
+TEST(UpperBodyCoupled, TareTakesTheRestingLoadOffTheMeasuredWrench) {
+  Eigen::Vector3d bias;
+  const double tared = driftAfterRestingLoad(0.3, &bias);
+  const double untared = driftAfterRestingLoad(0.0, nullptr);
+  std::cout << "hand drift 2.5 s after the tare " << tared << " m, without it " << untared
+            << " m; bias " << bias.transpose() << " N\n";
+  // The bias is the load as the wrist F/T sees it (base = world when standing level); 1%: the
+  // sensor's static accuracy (test_sensors), the base's sway tilts it by far less.
+  EXPECT_NEAR(bias.x(), 6.0, 0.06);
+  EXPECT_NEAR(bias.z(), -3.0, 0.06);
+  EXPECT_NEAR(bias.y(), 0.0, 0.06);
+  EXPECT_LT(tared, 5e-3);        // back within 5 mm (the return test's bound)
+  EXPECT_GT(untared, 5 * tared);  // still yielding to the load
+}
+
 }  // namespace
 
 namespace {

@@ -111,6 +111,8 @@ const std::vector<Key>& keys() {
       number("controller.eps_force_N", [](WalkParams& p) -> double& { return p.controller.eps_force_N; }),
       number("controller.eps_moment_Nm", [](WalkParams& p) -> double& { return p.controller.eps_moment_Nm; }),
       number("controller.transition_s", [](WalkParams& p) -> double& { return p.controller.transition_s; }),
+      number("controller.ft_tare_time_s", [](WalkParams& p) -> double& { return p.controller.ft_tare_time_s; }),
+      number("controller.ft_tare_window_s", [](WalkParams& p) -> double& { return p.controller.ft_tare_window_s; }),
       number("controller.gji_min_torso", [](WalkParams& p) -> double& { return p.controller.gji_min_torso; }),
       number("controller.gji_min_other", [](WalkParams& p) -> double& { return p.controller.gji_min_other; }),
       blockKey("controller.G_T_force", [](WalkParams& p) -> Vector6d& { return p.controller.G_T; }, 0),

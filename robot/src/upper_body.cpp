@@ -137,6 +137,8 @@ void UpperBodyParams::validate() const {
   requireFraction("controller.gji_min_torso", gji_min_torso);
   requireFraction("controller.gji_min_other", gji_min_other);
   requirePositive("controller.period_s", period_s);
+  requireAtLeast("controller.ft_tare_window_s", ft_tare_window_s, 0);
+  requireAtLeast("controller.ft_tare_time_s", ft_tare_time_s, ft_tare_window_s);
   for (int i = 0; i < 6; ++i) {
     requireAtLeast(axisKey("G_T", i), G_T[i], 0);
     requireAtLeast(axisKey("K_PT", i), K_PT[i], 0);

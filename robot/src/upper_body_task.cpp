@@ -87,11 +87,13 @@ UpperBodyTask::UpperBodyTask(const Robot& robot, UpperBodyParams params, const S
 
 void UpperBodyTask::update(const SimTK::State& s, const RobotSensors& sensors,
                            std::vector<double>& q_c, std::vector<double>& qdot_c) {
+  std::array<Vector6d, 2> F_m{calcHandWrench(robot_, s, sensors, 0), calcHandWrench(robot_, s, sensors, 1)};
+  tare(sensors.t, F_m);
   std::array<HandInput, 2> in;
   for (int side = 0; side < 2; ++side) {
     const HandKinematics k = calcHandKinematics(robot_, s, side);
     in[side].active = targets_.active[side];
-    in[side].F_m = calcHandWrench(robot_, s, sensors, side);
+    in[side].F_m = F_m[side];
     in[side].X_err = calcPoseError(k.X_BH, targets_.X_d[side]);
     in[side].V_err = k.V_BH;  // the targets are held still between ticks
     in[side].F_app = targets_.F_app[side];
@@ -102,6 +104,22 @@ void UpperBodyTask::update(const SimTK::State& s, const RobotSensors& sensors,
   controller_.step(sensors.t, in, q - targets_.q_d, qdot);
   scatterUpperBody(controller_.qCommand(), q_c);
   scatterUpperBody(controller_.dqCommand(), qdot_c);
+}
+
+void UpperBodyTask::tare(double t, std::array<Vector6d, 2>& F_m) {
+  const UpperBodyParams& p = controller_.params();
+  if (p.ft_tare_window_s <= 0) return;
+  if (!tared_) {
+    if (t >= p.ft_tare_time_s - p.ft_tare_window_s && t < p.ft_tare_time_s) {
+      for (int side = 0; side < 2; ++side) bias_sum_[side] += F_m[side];
+      ++bias_samples_;
+    } else if (t >= p.ft_tare_time_s) {
+      tared_ = true;
+      if (bias_samples_ > 0)
+        for (int side = 0; side < 2; ++side) bias_[side] = bias_sum_[side] / bias_samples_;
+    }
+  }
+  for (int side = 0; side < 2; ++side) F_m[side] -= bias_[side];
 }
 
 }  // namespace duet::robot

@@ -42,6 +42,12 @@ struct UpperBodyParams {
   double gji_min_torso = 0.6;   ///< controller.gji_min_torso: G_J^i diagonal in contact, torso (1)
   double gji_min_other = 0.0;   ///< controller.gji_min_other: the same for the 14 arm joints (1)
   double period_s = 0.001;      ///< controller.period_s: integration step of q_c (s), the 1 kHz tick
+  /// controller.ft_tare_time_s, controller.ft_tare_window_s: the wrist F/T readings are
+  /// averaged over the window ending at this time (s) and that bias is taken off every later
+  /// reading, so F_m is the partner's wrench change from the settled hold (the resting
+  /// forearms' weight and the hold's push are not a push to yield to). Window 0: no tare.
+  double ft_tare_time_s = 1.5;
+  double ft_tare_window_s = 0.3;
 
   Vector6d G_T = Vector6d::Zero();   ///< admittance gain, diagonal (1: wrench to virtual wrench)
   Vector6d K_PT = Vector6d::Zero();  ///< task stiffness, diagonal (N/m, N m/rad)

@@ -52,12 +52,21 @@ class UpperBodyTask {
   const UpperBodyController& controller() const { return controller_; }
   /// Hand position error norms (m) at the latest tick, left and right.
   const std::array<double, 2>& positionErrors() const { return position_error_; }
+  /// The wrist F/T bias taken off the readings (base frame, [f; m] at the palm), zero until
+  /// the tare time (UpperBodyParams::ft_tare_time_s).
+  const std::array<Vector6d, 2>& wrenchBias() const { return bias_; }
 
  private:
   const Robot& robot_;
   UpperBodyController controller_;
   UpperBodyTargets targets_;
   std::array<double, 2> position_error_{0, 0};
+  /// Called with the raw hand wrenches each tick: accumulates the tare window, then subtracts.
+  void tare(double t, std::array<Vector6d, 2>& F_m);
+  std::array<Vector6d, 2> bias_{Vector6d::Zero(), Vector6d::Zero()};
+  std::array<Vector6d, 2> bias_sum_{Vector6d::Zero(), Vector6d::Zero()};
+  int bias_samples_ = 0;
+  bool tared_ = false;
 };
 
 }  // namespace duet::robot
