@@ -78,6 +78,19 @@ TEST(Protocol, LargePopulationFollowsTheSurveyStatistics) {
   EXPECT_NEAR(h["female"] / n["female"], 1.629, 4 * 0.064 / std::sqrt(n["female"]));
   EXPECT_NEAR(m["male"] / n["male"], 85.5, 4 * 14.2 / std::sqrt(n["male"]));
   EXPECT_NEAR(age / 4000, 30.2, 4 * 4.9 / std::sqrt(4000.0) + 0.05);  // + rounding to whole years
+  // Arm stiffness: log-normal (sigma 0.25) times 1 + 0.1 (3 - robot level); reaction time:
+  // log-normal (sigma 0.1). Means of the logs within 4 standard errors.
+  std::map<int, std::pair<double, int>> log_k;
+  double log_rt = 0, log_rt2 = 0;
+  for (const auto& p : ps) {
+    auto& [sum, count] = log_k[p.robot_experience];
+    sum += std::log(p.arm_stiffness_scale), ++count;
+    log_rt += std::log(p.reaction_time_scale), log_rt2 += std::pow(std::log(p.reaction_time_scale), 2);
+  }
+  for (const auto& [level, sc] : log_k)
+    EXPECT_NEAR(sc.first / sc.second, std::log(1 + 0.1 * (3 - level)), 4 * 0.25 / std::sqrt(sc.second)) << level;
+  EXPECT_NEAR(log_rt / 4000, 0.0, 4 * 0.1 / std::sqrt(4000.0));
+  EXPECT_NEAR(std::sqrt(log_rt2 / 4000), 0.1, 0.01);  // SE of a sd: sigma / sqrt(2 n) = 0.001
   // Counts for other sizes: largest-remainder apportionment of the study's proportions.
   EXPECT_EQ(apportion({3, 9, 4, 4, 2}, 11), (std::vector<int>{2, 4, 2, 2, 1}));
   EXPECT_EQ(apportion({3, 9, 4, 4, 2}, 44), (std::vector<int>{6, 18, 8, 8, 4}));
@@ -91,6 +104,11 @@ TEST(Protocol, FamiliarityGrowsAlongTheParticipantsOrder) {
     for (const auto& [k, v] : participantSettings(who, Partner::Human, t, 3, 30)) set[k] = v;
     // 30 box steps danced in each earlier trial of this participant's order.
     EXPECT_EQ(set.at("human.prior_exposure_steps"), std::to_string(30 * position)) << t.signals;
+    // The participant's own body and senses go to every trial.
+    // (written with 9 significant digits)
+    EXPECT_NEAR(std::stod(set.at("human.arm_stiffness_scale")), who.arm_stiffness_scale, 1e-8);
+    EXPECT_NEAR(std::stod(set.at("human.reaction_time_scale")), who.reaction_time_scale, 1e-8);
+    EXPECT_NEAR(std::stod(set.at("human.torso_threshold_rad")), 0.035 * who.torso_threshold_factor, 1e-9);
     EXPECT_TRUE(participantSettings(who, Partner::None, t, 3, 30).size() <= 1u);  // the robot alone
   }
 }

@@ -11,6 +11,7 @@
 
 #include "duet/experiments/config.h"
 #include "duet/experiments/sweep.h"
+#include "duet/human/perception.h"
 #include "duet/input_error.h"
 
 namespace duet::experiments {
@@ -63,6 +64,11 @@ constexpr Body kMale{1.756, 0.069, 85.5, 14.2};
 constexpr Body kFemale{1.629, 0.064, 67.8, 11.2};
 // Inter-individual spread of sensory thresholds (log-normal sigma), docs/protocol.md.
 constexpr double kThresholdSigma = 0.3;
+// Inter-individual spreads (log-normal sigma) of arm stiffness and reaction time, and the
+// stiffening of a follower new to robots (co-contraction in unfamiliar dynamics): docs/protocol.md.
+constexpr double kStiffnessSigma = 0.25;
+constexpr double kReactionSigma = 0.1;
+constexpr double kStiffnessPerRobotLevel = 0.1;
 
 double truncatedNormal(Rng& rng, double mean, double sd, double lo, double hi) {
   for (;;) {
@@ -140,6 +146,7 @@ std::vector<int> apportion(const std::vector<int>& counts, int n) {
 std::vector<Participant> sampleParticipants(int n, std::uint64_t seed) {
   if (n < 1 || n > 10000) failInput("--participants", std::to_string(n) + " must be in [1, 10000]");
   Rng rng(seed * 0x2545F4914F6CDD1DULL + 0x1234567);
+  Rng body_rng(seed * 0x2545F4914F6CDD1DULL + 0x89abcdef);
   auto levels = [&](const std::vector<int>& counts) {
     std::vector<int> v;
     const auto k = apportion(counts, n);
@@ -168,6 +175,10 @@ std::vector<Participant> sampleParticipants(int n, std::uint64_t seed) {
     p.force_threshold_factor = std::exp(kThresholdSigma * rng.normal());
     p.displacement_threshold_factor = std::exp(kThresholdSigma * rng.normal());
     p.torso_threshold_factor = std::exp(kThresholdSigma * rng.normal());
+    // A separate stream, so that adding these left the population's other draws unchanged.
+    p.arm_stiffness_scale = std::exp(kStiffnessSigma * body_rng.normal()) *
+                            (1 + kStiffnessPerRobotLevel * (3 - p.robot_experience));
+    p.reaction_time_scale = std::exp(kReactionSigma * body_rng.normal());
     for (int block = 1; block <= 3; ++block) {
       std::vector<int> ids;
       for (const auto& t : studyTrials())
@@ -191,6 +202,7 @@ std::vector<std::pair<std::string, std::string>> participantSettings(const Parti
     return {};
   }
   const auto position = std::find(who.order.begin(), who.order.end(), trial.id) - who.order.begin();
+  const human::PerceptionParams follower;  // the model's population-median thresholds
   const std::uint64_t s = (seed * 1000003ULL + std::uint64_t(who.id) * 101ULL + std::uint64_t(trial.id)) % 2147483647ULL;
   const std::vector<std::pair<std::string, std::string>> all = {
       {"trial.partner", "human"},
@@ -199,6 +211,11 @@ std::vector<std::pair<std::string, std::string>> participantSettings(const Parti
       {"human.sex", who.sex},
       {"human.dance_experience", std::to_string(who.dance_experience)},
       {"human.prior_exposure_steps", std::to_string(position * steps_per_trial)},
+      {"human.arm_stiffness_scale", num(who.arm_stiffness_scale)},
+      {"human.reaction_time_scale", num(who.reaction_time_scale)},
+      {"human.torso_threshold_rad", num(follower.torso.threshold * who.torso_threshold_factor)},
+      {"human.force_weber_fraction", num(follower.force_weber_fraction * who.force_threshold_factor)},
+      {"human.displacement_threshold_m", num(follower.displacement.threshold * who.displacement_threshold_factor)},
       {"trial.seed", std::to_string(s)}};
   std::vector<std::pair<std::string, std::string>> out;
   for (const auto& kv : all)
@@ -411,13 +428,15 @@ ProtocolResult runProtocol(std::shared_ptr<const robot::RobotModel> model, const
 
     std::ostringstream part;
     part << "participant,sex,age,height_m,mass_kg,dance_experience,robot_experience,"
-            "force_threshold_factor,displacement_threshold_factor,torso_threshold_factor,order\n";
+            "force_threshold_factor,displacement_threshold_factor,torso_threshold_factor,"
+            "arm_stiffness_scale,reaction_time_scale,order\n";
     for (const auto& p : res.participants) {
       std::string order;
       for (int id : p.order) order += (order.empty() ? "" : " ") + std::to_string(id);
       part << p.id << "," << p.sex << "," << p.age << "," << num(p.height_m) << "," << num(p.mass_kg) << ","
            << p.dance_experience << "," << p.robot_experience << "," << num(p.force_threshold_factor) << ","
-           << num(p.displacement_threshold_factor) << "," << num(p.torso_threshold_factor) << "," << order
+           << num(p.displacement_threshold_factor) << "," << num(p.torso_threshold_factor) << ","
+           << num(p.arm_stiffness_scale) << "," << num(p.reaction_time_scale) << "," << order
            << "\n";
     }
     writeText(fs::path(tmp) / "participants.csv", part.str());

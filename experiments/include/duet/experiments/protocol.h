@@ -48,6 +48,9 @@ struct Participant {
   double height_m = 0, mass_kg = 0;
   int dance_experience = 1, robot_experience = 1;  ///< 1..5
   double force_threshold_factor = 1, displacement_threshold_factor = 1, torso_threshold_factor = 1;
+  /// Scales of the follower's arm and trunk stiffness and of its reaction delays (1: the model's
+  /// population-median values; docs/protocol.md gives the spreads and the robot-experience term).
+  double arm_stiffness_scale = 1, reaction_time_scale = 1;
   Perception perception() const;  ///< Perception{} with this participant's factors
   std::vector<int> order;         ///< trial ids in the order run (blocks in sequence)
 };
