@@ -140,17 +140,21 @@ double peakWristForce(const std::string& signals, const std::string& key, const 
   return std::max(r.hand[0].peak_force_N, r.hand[1].peak_force_N);
 }
 
-// Issue 6's physics sanity with the follower holding the hands: the HW interaction force grows
-// with f^d, and the trial without a cue has the lowest. (HD's peak does not grow with delta^d
-// in 8-s trials here, 19.0 N at 1 cm, 17.0 N at 8 cm: the follower's compliant arm follows the
-// hand and the stepping itself sets the peak; issue 6 notes it, so it is printed, not asserted.)
+// Issue 6's physics sanity with the follower holding the hands: the interaction force grows
+// with f^d (HW) and delta^d (HD), and the trial without a cue has the lowest. Measured in these
+// 8-s trials: NS 19.4 N, HW 23.9 / 26.8 N, HD 24.3 / 25.9 N. Before the wrist F/T was tared
+// under the hold, the hold alone exceeded eps_F, the arm yielded and HD's peak did not grow
+// (19.0 N at 1 cm, 17.0 N at 8 cm).
 TEST(Partner, InteractionForceGrowsWithTheCue) {
   const double ns = peakWristForce("NS", "", "");
   const double hw_small = peakWristForce("HW", "signal.f_d", "0.5"), hw_large = peakWristForce("HW", "signal.f_d", "2.5");
   const double hd_small = peakWristForce("HD", "signal.delta_d", "0.01"), hd_large = peakWristForce("HD", "signal.delta_d", "0.08");
   std::cout << "peak wrist force NS " << ns << ", HW 0.5/2.5 N " << hw_small << "/" << hw_large << ", HD 1/8 cm "
             << hd_small << "/" << hd_large << " N\n";
-  EXPECT_GT(hw_large, hw_small + 1.0);  // N: 19.2 vs 22.9 measured, well above run-to-run noise (deterministic)
+  // The runs are deterministic; the margins are half the measured growth, so the sign holds
+  // against small changes elsewhere in the model.
+  EXPECT_GT(hw_large, hw_small + 1.4);  // N
+  EXPECT_GT(hd_large, hd_small + 0.8);  // N
   EXPECT_LT(ns, hw_small);
   EXPECT_LT(ns, hd_small);
 }
