@@ -2,6 +2,9 @@
 // the integration step, and determinism.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "duet/constants.h"
 #include "duet/experiments/standing.h"
 
@@ -49,6 +52,48 @@ TEST(Standing, ResultsUnchangedWithATenTimesSmallerStep) {
   EXPECT_NEAR(a.ankle_fz_sum_N, b.ankle_fz_sum_N, 0.01 * std::abs(b.ankle_fz_sum_N));
   EXPECT_LT((a.base_end_m - b.base_end_m).norm(), 0.05e-3);  // 1% of the 5 mm drift bound
   EXPECT_NEAR(a.imu_specific_force_m_s2, b.imu_specific_force_m_s2, 0.01 * duet::kGravity);
+}
+
+// The robot-alone forward dynamics (servoed joints, Newton-Euler for the free base) against
+// Simbody's articulated-body solve with the servos as prescribed Motions, away from rest: joint
+// commands off the state, joint and base velocities, the base mobilizer's frame turned.
+void expectSameAccelerations(const duet::coupling::SimulationParams& p) {
+  duet::coupling::CoSimulation sim(model(), p);
+  sim.placeStanding(duet::experiments::standingPosture());
+  SimTK::State& s = sim.updState();
+  for (int i = 0; i < s.getNU(); ++i) s.updU()[i] = 0.05 * std::sin(1.0 + 3.0 * i);
+  std::vector<double> q_c = sim.robot().getJointPositions(s), qdot_c(q_c.size());
+  for (std::size_t i = 0; i < q_c.size(); ++i) {
+    q_c[i] += 0.02 * std::cos(2.0 * i);
+    qdot_c[i] = 0.1 * std::sin(5.0 * i);
+  }
+  sim.setCommands(q_c, qdot_c);
+  sim.system().realize(s, SimTK::Stage::Dynamics);
+  const auto& f_u = sim.system().getMobilityForces(s, SimTK::Stage::Dynamics);
+  const auto& F_B = sim.system().getRigidBodyForces(s, SimTK::Stage::Dynamics);
+  SimTK::Vector udot_aba, udot;
+  SimTK::Vector_<SimTK::SpatialVec> A_aba, A;
+  sim.matter().calcAccelerationIgnoringConstraints(s, f_u, F_B, udot_aba, A_aba);
+  ASSERT_TRUE(sim.robot().isAloneInSystem(s));
+  sim.robot().calcAccelerations(s, f_u, F_B, udot, A);
+  ASSERT_EQ(udot.size(), udot_aba.size());
+  double scale = 0;
+  for (int i = 0; i < udot.size(); ++i) scale = std::max(scale, std::abs(udot_aba[i]));
+  for (int i = 0; i < udot.size(); ++i) EXPECT_NEAR(udot[i], udot_aba[i], 1e-12 * scale) << "u " << i;
+  ASSERT_EQ(A.size(), A_aba.size());
+  for (int b = 0; b < A.size(); ++b)
+    for (int k = 0; k < 2; ++k) EXPECT_LT((A[b][k] - A_aba[b][k]).norm(), 1e-12 * scale) << "body " << b;
+}
+
+TEST(Standing, RobotForwardDynamicsEqualsTheArticulatedBodySolve) {
+  duet::coupling::SimulationParams p;
+  expectSameAccelerations(p);
+  p.X_GB_welded = SimTK::Transform(SimTK::Rotation(SimTK::BodyRotationSequence, 0.3, SimTK::XAxis, -0.2,
+                                                   SimTK::YAxis, 0.7, SimTK::ZAxis),
+                                   SimTK::Vec3(0.1, -0.2, 0.05));
+  expectSameAccelerations(p);  // the base's u are in its mobilizer frame F
+  p.weld_base = true;
+  expectSameAccelerations(p);
 }
 
 TEST(Standing, IsDeterministic) {

@@ -7,6 +7,52 @@
 #include "duet/input_error.h"
 
 namespace duet::coupling {
+namespace {
+
+/// Uniform gravity, the forces of SimTK::Force::Gravity (m g at each mass centre, as a body
+/// force at the body origin), with the bodies' handles and mass properties read once: Gravity
+/// looks up each body's handle, mass properties and pose in the State on every evaluation, a
+/// third of the force stage in Debian's Simbody, whose cache lookups are costly.
+class UniformGravity : public SimTK::Force::Custom::Implementation {
+ public:
+  UniformGravity(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::Vec3& g_G)
+      : matter_(matter), g_G_(g_G) {}
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                 SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const override {
+    for (const Body& b : bodies(s)) {
+      const SimTK::Vec3 f_G = b.m * g_G_;
+      bodyForces[b.index] += SimTK::SpatialVec((b.body->getBodyRotation(s) * b.p_BC) % f_G, f_G);
+    }
+  }
+  SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
+    double pe = 0;  // zero at the height of Ground's origin
+    for (const Body& b : bodies(s)) pe -= b.m * (~g_G_ * b.body->findStationLocationInGround(s, b.p_BC));
+    return pe;
+  }
+
+ private:
+  struct Body {
+    SimTK::MobilizedBodyIndex index;
+    const SimTK::MobilizedBody* body;
+    double m;
+    SimTK::Vec3 p_BC;
+  };
+  /// Every body but Ground; mass properties are fixed from the Instance stage on.
+  const std::vector<Body>& bodies(const SimTK::State& s) const {
+    if (bodies_.empty())
+      for (SimTK::MobilizedBodyIndex b(1); b < matter_.getNumBodies(); ++b) {
+        const SimTK::MobilizedBody& body = matter_.getMobilizedBody(b);
+        const SimTK::MassProperties& mp = body.getBodyMassProperties(s);
+        bodies_.push_back(Body{b, &body, mp.getMass(), mp.getMassCenter()});
+      }
+    return bodies_;
+  }
+  const SimTK::SimbodyMatterSubsystem& matter_;
+  SimTK::Vec3 g_G_;
+  mutable std::vector<Body> bodies_;
+};
+
+}  // namespace
 
 /// Constant forces in Ground at points fixed on bodies (pushes, pulls, disturbances).
 class CoSimulation::ExternalForces : public SimTK::Force::Custom::Implementation {
@@ -33,7 +79,7 @@ CoSimulation::CoSimulation(std::shared_ptr<const robot::RobotModel> model, Simul
   if (!(p.control_period_s > 0) || p.substeps < 1)
     throw InputError("simulation: control period must be > 0 and substeps >= 1");
   matter_.setShowDefaultGeometry(false);
-  SimTK::Force::Gravity(forces_, matter_, -SimTK::ZAxis, kGravity);
+  SimTK::Force::Custom(forces_, new UniformGravity(matter_, SimTK::Vec3(0, 0, -kGravity)));
   robot_ = std::make_unique<robot::Robot>(model, matter_, p.weld_base, p.X_GB_welded);
   ground_ = new GroundContact(matter_, p.ground);
   SimTK::Force::Custom(forces_, ground_);
@@ -94,13 +140,17 @@ void CoSimulation::placeStanding(const std::vector<double>& q, double x, double 
 }
 
 void CoSimulation::evaluate() {
-  // Dynamics stage (kinematics, forces, prescribed servo accelerations), then one articulated-
-  // body solve; cheaper than realizing the Acceleration stage, which Simbody runs through its
-  // general constrained solver.
+  // Dynamics stage (kinematics, forces, prescribed servo accelerations), then one solve: with the
+  // robot alone only its base is free (Robot::calcAccelerations, half the cost), otherwise one
+  // articulated-body solve; both cheaper than realizing the Acceleration stage, which Simbody
+  // runs through its general constrained solver.
   system_.realize(state_, SimTK::Stage::Dynamics);
-  matter_.calcAccelerationIgnoringConstraints(
-      state_, system_.getMobilityForces(state_, SimTK::Stage::Dynamics),
-      system_.getRigidBodyForces(state_, SimTK::Stage::Dynamics), udot_, A_GB_);
+  const SimTK::Vector& f_u = system_.getMobilityForces(state_, SimTK::Stage::Dynamics);
+  const SimTK::Vector_<SimTK::SpatialVec>& F_B = system_.getRigidBodyForces(state_, SimTK::Stage::Dynamics);
+  if (partner_)
+    matter_.calcAccelerationIgnoringConstraints(state_, f_u, F_B, udot_, A_GB_);
+  else
+    robot_->calcAccelerations(state_, f_u, F_B, udot_, A_GB_);
 }
 
 void CoSimulation::advance(const Controller& controller) {
@@ -116,14 +166,23 @@ void CoSimulation::advance(const Controller& controller) {
 
 void CoSimulation::integrate(const SimTK::Vector& udot) {
   // Semi-implicit (symplectic) Euler: velocities first, then positions from the new velocities.
+  // On the state's contiguous q and u (Simbody's Vector arithmetic allocates); qdot is taken
+  // before the state is touched, and time first, so the cache is invalidated once.
   const double h = integrationStep();
-  SimTK::Vector u = state_.getU() + h * udot;
-  state_.updU() = u;
-  matter_.multiplyByN(state_, false, u, qdot_);
-  state_.updQ() += h * qdot_;
+  const int nu = udot.size();
+  SimTK::Vector u_next(nu);
+  double* u = u_next.updContiguousScalarData();
+  const double* u_now = state_.getU().getContiguousScalarData();
+  const double* udot_data = udot.getContiguousScalarData();
+  for (int i = 0; i < nu; ++i) u[i] = u_now[i] + h * udot_data[i];
+  matter_.multiplyByN(state_, false, u_next, qdot_);
   state_.updTime() += h;
+  double* u_state = state_.updU().updContiguousScalarData();
+  for (int i = 0; i < nu; ++i) u_state[i] = u[i];
+  double* q = state_.updQ().updContiguousScalarData();
+  const double* qdot_data = qdot_.getContiguousScalarData();
+  for (int i = 0; i < qdot_.size(); ++i) q[i] += h * qdot_data[i];
   for (int i0 : free_quaternions_) {  // a Free mobilizer's q starts with its quaternion
-    SimTK::Vector& q = state_.updQ();
     double norm = 0;
     for (int i = 0; i < 4; ++i) norm += q[i0 + i] * q[i0 + i];
     norm = std::sqrt(norm);

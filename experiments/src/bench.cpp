@@ -29,13 +29,14 @@ BenchResult runBench(std::shared_ptr<const robot::RobotModel> model, double dura
   const int n = 2000;
   SimTK::Vector udot;
   SimTK::Vector_<SimTK::SpatialVec> A_GB;
-  const auto& matter = sim.matter();
+  // One evaluation as CoSimulation::evaluate does it with the robot alone: realize Dynamics,
+  // then Robot::calcAccelerations (Newton-Euler for the free base; the articulated-body solve,
+  // used with a partner, costs about twice as much on Debian's Simbody).
   b.forward_dynamics_us = timeMicroseconds(n, [&] {
     s.updQ()[0] += 0;  // invalidates Position and above, as an integration step does
     system.realize(s, SimTK::Stage::Dynamics);
-    matter.calcAccelerationIgnoringConstraints(
-        s, system.getMobilityForces(s, SimTK::Stage::Dynamics),
-        system.getRigidBodyForces(s, SimTK::Stage::Dynamics), udot, A_GB);
+    sim.robot().calcAccelerations(s, system.getMobilityForces(s, SimTK::Stage::Dynamics),
+                                  system.getRigidBodyForces(s, SimTK::Stage::Dynamics), udot, A_GB);
   });
   {
     robot::UpperBodyTask task(sim.robot(), robot::UpperBodyParams::reemcDefaults(), s);

@@ -17,9 +17,8 @@ class JointServo : public SimTK::Motion::Custom::Implementation {
       q_slot_ = matter_.getMobilizedBody(body_).getFirstQIndex(s);
       u_slot_ = matter_.getMobilizedBody(body_).getFirstUIndex(s);
     }
-    const double w = p_.bandwidth_rad_s;
-    udot[0] = w * w * ((*q_c_)[index_] - s.getQ()[q_slot_]) +
-              2 * p_.damping_ratio * w * ((*qdot_c_)[index_] - s.getU()[u_slot_]);
+    udot[0] = servoAcceleration(p_, (*q_c_)[index_], (*qdot_c_)[index_], s.getQ()[q_slot_],
+                                s.getU()[u_slot_]);
   }
 
  private:

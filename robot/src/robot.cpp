@@ -2,6 +2,7 @@
 #include "duet/robot/robot.h"
 #include "duet/robot/joint_servo.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <stdexcept>
@@ -78,7 +79,12 @@ BuildOptions RobotModel::buildOptions() const {
 
 Robot::Robot(std::shared_ptr<const RobotModel> model, SimTK::SimbodyMatterSubsystem& matter,
              bool weld_base, const SimTK::Transform& X_GB, ServoParams servo)
-    : model_(std::move(model)), matter_(matter), commands_(std::make_shared<Commands>()) {
+    : model_(std::move(model)),
+      matter_(matter),
+      servo_(servo),
+      weld_base_(weld_base),
+      R_GF_(X_GB.R()),
+      commands_(std::make_shared<Commands>()) {
   BuildOptions options = model_->buildOptions();
   options.weld_root = weld_base;
   options.X_GR = X_GB;
@@ -188,7 +194,7 @@ const std::vector<Robot::Slot>& Robot::jointSlots(const SimTK::State& s) const {
 std::vector<double> Robot::getJointPositions(const SimTK::State& s) const {
   std::vector<double> q;
   q.reserve(joint_bodies_.size());
-  const SimTK::Vector& all = s.getQ();
+  const double* all = s.getQ().getContiguousScalarData();
   for (const Slot& slot : jointSlots(s)) q.push_back(slot.q < 0 ? 0.0 : all[slot.q]);
   return q;
 }
@@ -221,7 +227,7 @@ RobotSensors Robot::readSensors(const SimTK::State& s,
   r.t = s.getTime();
   r.q = getJointPositions(s);
   r.qdot.reserve(joint_bodies_.size());
-  const SimTK::Vector& u = s.getU();
+  const double* u = s.getU().getContiguousScalarData();
   for (const Slot& slot : jointSlots(s)) r.qdot.push_back(slot.u < 0 ? 0.0 : u[slot.u]);
   const SimTK::Vec3 g_G(0, 0, -kGravity);
   r.imu = readImu(matter_, s, imu_, A_GB, g_G);
@@ -235,6 +241,164 @@ RobotSensors Robot::readSensors(const SimTK::State& s,
 
 const SimTK::MultibodySystem& Robot::system() const {
   return SimTK::MultibodySystem::downcast(matter_.getSystem());
+}
+
+bool Robot::isAloneInSystem(const SimTK::State& s) const {
+  int n = weld_base_ ? 0 : 6;
+  for (const Slot& slot : jointSlots(s)) n += slot.u >= 0;
+  return n == s.getNU() && matter_.getNumBodies() == int(bodies_.size()) + 1;  // + Ground
+}
+
+namespace {
+
+/// Solves M x = b for a symmetric positive-definite 6x6 M (Cholesky).
+SimTK::Vec6 solveSpd6(const SimTK::Mat66& M, const SimTK::Vec6& b) {
+  double L[6][6] = {};
+  for (int j = 0; j < 6; ++j) {
+    double d = M(j, j);
+    for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
+    L[j][j] = std::sqrt(d);
+    for (int i = j + 1; i < 6; ++i) {
+      double v = M(i, j);
+      for (int k = 0; k < j; ++k) v -= L[i][k] * L[j][k];
+      L[i][j] = v / L[j][j];
+    }
+  }
+  double y[6];
+  for (int i = 0; i < 6; ++i) {
+    double v = b[i];
+    for (int k = 0; k < i; ++k) v -= L[i][k] * y[k];
+    y[i] = v / L[i][i];
+  }
+  SimTK::Vec6 x;
+  for (int i = 5; i >= 0; --i) {
+    double v = y[i];
+    for (int k = i + 1; k < 6; ++k) v -= L[k][i] * x[k];
+    x[i] = v / L[i][i];
+  }
+  return x;
+}
+
+}  // namespace
+
+void Robot::calcAccelerations(const SimTK::State& s, const SimTK::Vector& mobilityForces,
+                              const SimTK::Vector_<SimTK::SpatialVec>& bodyForces, SimTK::Vector& udot,
+                              SimTK::Vector_<SimTK::SpatialVec>& A_GB) const {
+  using SimTK::Mat33;
+  using SimTK::SpatialVec;
+  using SimTK::Vec3;
+  if (!isAloneInSystem(s))
+    throw std::logic_error("Robot::calcAccelerations: the system has mobilities besides the robot's");
+  const int nu = s.getNU();
+  if (udot.size() != nu) udot.resize(nu);
+  double* ud = udot.updContiguousScalarData();
+  for (int i = 0; i < nu; ++i) ud[i] = 0;
+  const double* q = s.getQ().getContiguousScalarData();
+  const double* u = s.getU().getContiguousScalarData();
+  const std::vector<Slot>& slots = jointSlots(s);
+  for (std::size_t i = 0; i < slots.size(); ++i)
+    if (slots[i].u >= 0)
+      ud[slots[i].u] = servoAcceleration(servo_, commands_->q[i], commands_->qdot[i], q[slots[i].q],
+                                         u[slots[i].u]);
+  // Body accelerations A0 with the joints' accelerations and the base's at zero.
+  matter_.calcBodyAccelerationFromUDot(s, udot, A_GB);
+  if (weld_base_) return;
+  if (body_mass_.empty())
+    for (SimTK::MobilizedBodyIndex b : bodies_) {
+      const SimTK::MobilizedBody& body = matter_.getMobilizedBody(b);
+      const SimTK::MassProperties& mp = body.getBodyMassProperties(s);
+      body_mass_.push_back(
+          BodyMass{b, &body, mp.getMass(), mp.getMassCenter(), mp.calcCentralInertia().toMat33()});
+    }
+  // The base's acceleration D (about its origin O, Ground) adds the rigid field
+  // [D_alpha; D_a + D_alpha x (p_B - p_O)] to every body. Newton-Euler for the whole robot about O:
+  // sum of the bodies' momentum rates = sum of the applied forces, so
+  //   M_O D = sum (applied - momentum rate at A0), M_O the robot's spatial inertia about O.
+  const SimTK::MobilizedBody& root = matter_.getMobilizedBody(built_.root);
+  const Vec3 p_GO = root.getBodyTransform(s).p();
+  // Plain arithmetic below: Debian's Simbody keeps its element-access checks (no NDEBUG), so its
+  // small-matrix products and Vector indexing are not inlined.
+  double m = 0, mc[3] = {0, 0, 0}, I_O[3][3] = {}, res[6] = {0, 0, 0, 0, 0, 0};
+  const SpatialVec* A0 = &static_cast<const SimTK::Vector_<SpatialVec>&>(A_GB)[0];
+  const SpatialVec* F_B = &bodyForces[0];
+  origins_.resize(body_mass_.size());
+  for (std::size_t k = 0; k < body_mass_.size(); ++k) {
+    const BodyMass& b = body_mass_[k];
+    const SimTK::Transform& X_GB = b.body->getBodyTransform(s);
+    const double* R = &X_GB.R().asMat33()(0, 0);  // column-major: R(i, j) = R[i + 3 j]
+    const Vec3 w_ = b.body->getBodyVelocity(s)[0];
+    const double* wv = &w_[0];
+    const double* al = &A0[b.index][0][0];
+    const double* a = &A0[b.index][1][0];
+    const double* I_B = &b.I_C_B(0, 0);
+    double r[3], o[3], c[3], RI[3][3], I_C[3][3];
+    for (int i = 0; i < 3; ++i) {
+      r[i] = R[i] * b.p_BC[0] + R[i + 3] * b.p_BC[1] + R[i + 6] * b.p_BC[2];  // mass centre from origin
+      o[i] = X_GB.p()[i] - p_GO[i];                                          // origin from O
+      c[i] = o[i] + r[i];                                                    // mass centre from O
+    }
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        RI[i][j] = R[i] * I_B[3 * j] + R[i + 3] * I_B[1 + 3 * j] + R[i + 6] * I_B[2 + 3 * j];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) I_C[i][j] = RI[i][0] * R[j] + RI[i][1] * R[j + 3] + RI[i][2] * R[j + 6];
+    auto cross = [](const double* x, const double* y, double* z) {
+      z[0] = x[1] * y[2] - x[2] * y[1];
+      z[1] = x[2] * y[0] - x[0] * y[2];
+      z[2] = x[0] * y[1] - x[1] * y[0];
+    };
+    double wr[3], wwr[3], ar[3], f[3], Iw[3], wIw[3], torque[3], cf[3], oF[3];
+    cross(wv, r, wr);
+    cross(wv, wr, wwr);
+    cross(al, r, ar);
+    for (int i = 0; i < 3; ++i) f[i] = b.m * (a[i] + ar[i] + wwr[i]);  // m a_C
+    for (int i = 0; i < 3; ++i) Iw[i] = I_C[i][0] * wv[0] + I_C[i][1] * wv[1] + I_C[i][2] * wv[2];
+    cross(wv, Iw, wIw);
+    for (int i = 0; i < 3; ++i)
+      torque[i] = I_C[i][0] * al[0] + I_C[i][1] * al[1] + I_C[i][2] * al[2] + wIw[i];
+    cross(c, f, cf);
+    const double* Ft = &F_B[b.index][0][0];  // applied at the body origin
+    const double* Ff = &F_B[b.index][1][0];
+    cross(o, Ff, oF);
+    const double cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+    for (int i = 0; i < 3; ++i) {
+      res[i] += Ft[i] + oF[i] - (torque[i] + cf[i]);
+      res[3 + i] += Ff[i] - f[i];
+      mc[i] += b.m * c[i];
+      for (int j = 0; j < 3; ++j) I_O[i][j] += I_C[i][j] + b.m * ((i == j ? cc : 0.0) - c[i] * c[j]);
+    }
+    origins_[k] = Vec3(o[0], o[1], o[2]);
+    m += b.m;
+  }
+  const SpatialVec residual(Vec3(res[0], res[1], res[2]), Vec3(res[3], res[4], res[5]));
+  const Mat33 I_O_mat(I_O[0][0], I_O[0][1], I_O[0][2], I_O[1][0], I_O[1][1], I_O[1][2], I_O[2][0],
+                      I_O[2][1], I_O[2][2]);
+  // [torque; force] = M_O [alpha; a_O]: h_O = I_O w + m c x v_O, p = m v_O - m c x w.
+  const Mat33 C = SimTK::crossMat(Vec3(mc[0], mc[1], mc[2]));
+  const Mat33 blocks[2][2] = {{I_O_mat, C}, {-C, m * Mat33(1)}};
+  // In the Free mobilizer's u (the base's angular and linear velocity in its frame F).
+  SimTK::Mat66 M_F;
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b) {
+      const Mat33 block = ~R_GF_ * blocks[a][b] * R_GF_;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) M_F(3 * a + i, 3 * b + j) = block(i, j);
+    }
+  const int u0 = root.getFirstUIndex(s);
+  const double* f_u = mobilityForces.getContiguousScalarData();
+  SimTK::Vec6 rhs;
+  const Vec3 rhs_angular = ~R_GF_ * residual[0], rhs_linear = ~R_GF_ * residual[1];
+  for (int i = 0; i < 3; ++i) {
+    rhs[i] = rhs_angular[i] + f_u[u0 + i];
+    rhs[3 + i] = rhs_linear[i] + f_u[u0 + 3 + i];
+  }
+  const SimTK::Vec6 base = solveSpd6(M_F, rhs);
+  for (int i = 0; i < 6; ++i) ud[u0 + i] = base[i];
+  const Vec3 alpha = R_GF_ * Vec3(base[0], base[1], base[2]);
+  const Vec3 a_O = R_GF_ * Vec3(base[3], base[4], base[5]);
+  SpatialVec* A = &A_GB[0];
+  for (std::size_t k = 0; k < body_mass_.size(); ++k)
+    A[body_mass_[k].index] += SpatialVec(alpha, a_O + alpha % origins_[k]);
 }
 
 std::vector<double> Robot::calcServoTorques(const SimTK::State& s, const SimTK::Vector& udot) const {

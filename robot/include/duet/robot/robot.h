@@ -116,6 +116,21 @@ class Robot {
   /// Reads all sensors. Requires the Dynamics stage and the bodies' spatial accelerations
   /// A_GB (one per body, Ground; e.g. from SimbodyMatterSubsystem::calcAccelerationIgnoringConstraints).
   RobotSensors readSensors(const SimTK::State& s, const SimTK::Vector_<SimTK::SpatialVec>& A_GB) const;
+  /// Forward dynamics of a system that holds this robot and nothing else (no other mobilities).
+  /// Every servoed joint's acceleration is its servo law (as its prescribed Motion gives it), so
+  /// only the free base's six are unknown: the body accelerations are computed with the base's
+  /// at zero, then the base's follows from Newton-Euler for the whole robot (its momentum rate
+  /// equals the applied forces) with its spatial inertia about the base origin. The same
+  /// equations as SimbodyMatterSubsystem::calcAccelerationIgnoringConstraints (equal to rounding,
+  /// ~1e-15) at about a third of its cost on Debian's Simbody. Outputs udot and the bodies'
+  /// spatial accelerations A_GB (Ground). Dynamics stage; `mobilityForces` and `bodyForces` are
+  /// the system's applied forces. @throws std::logic_error when the system has other mobilities.
+  void calcAccelerations(const SimTK::State& s, const SimTK::Vector& mobilityForces,
+                         const SimTK::Vector_<SimTK::SpatialVec>& bodyForces, SimTK::Vector& udot,
+                         SimTK::Vector_<SimTK::SpatialVec>& A_GB) const;
+  /// True when the system's mobilities are the robot's alone (calcAccelerations applies).
+  bool isAloneInSystem(const SimTK::State& s) const;
+
   /// The servo torques (N m) the commanded motion needs, encoder order, by inverse dynamics
   /// with the applied forces of the state and the accelerations udot (Dynamics stage).
   std::vector<double> calcServoTorques(const SimTK::State& s, const SimTK::Vector& udot) const;
@@ -133,12 +148,24 @@ class Robot {
 
   std::shared_ptr<const RobotModel> model_;
   const SimTK::SimbodyMatterSubsystem& matter_;
+  ServoParams servo_;
+  bool weld_base_ = false;
+  SimTK::Rotation R_GF_;  ///< the free base's mobilizer frame F in Ground (its u are in F)
   BuiltMultibody built_;
   std::shared_ptr<Commands> commands_;
   std::vector<SimTK::MobilizedBodyIndex> joint_bodies_;  ///< encoder order
   std::vector<double> lower_, upper_;                     ///< position limits, encoder order
   std::vector<SimTK::MobilizedBodyIndex> bodies_;        ///< the robot's bodies
   mutable std::vector<Slot> joint_slots_;                 ///< filled on first use
+  struct BodyMass {  ///< a robot body's mass properties (Instance stage), for calcAccelerations
+    SimTK::MobilizedBodyIndex index;
+    const SimTK::MobilizedBody* body;
+    double m;
+    SimTK::Vec3 p_BC;    ///< mass centre in the body frame
+    SimTK::Mat33 I_C_B;  ///< central inertia in the body frame
+  };
+  mutable std::vector<BodyMass> body_mass_;               ///< filled on first use
+  mutable std::vector<SimTK::Vec3> origins_;              ///< calcAccelerations' work buffer
   ImuSensor imu_;
   std::array<ForceTorqueSensor, 2> ankle_, wrist_;
 };
