@@ -1,5 +1,5 @@
 // Kajita 2010's ZMP distribution and foot force difference control: the laws on hand-computed
-// inputs, and on the contact simulation what they do at touch-down.
+// inputs, and on the contact simulation what they and the swing feed-forwards do at touch-down.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -98,11 +98,16 @@ double peakTouchdownForce(const WalkResult& r) {
   return peak;
 }
 
-TEST(ForceDifferenceControl, SoftensTouchDownAndKeepsTheWalkingCriteria) {
-  WalkParams on = withForceControl(true), off = withForceControl(false);
-  on.sample_rate_hz = off.sample_rate_hz = 500;  // every control tick
-  const WalkResult r_on = runWalk(model(), on), r_off = runWalk(model(), off);
-  for (const WalkResult* r : {&r_on, &r_off}) {
+TEST(TouchDown, FeedForwardsSoftenItAndKeepTheWalkingCriteria) {
+  // Both swing feed-forwards (servo lag, sole compliance; no force difference control), the
+  // same with the force difference control, and neither (the earlier controller).
+  WalkParams def = withForceControl(false), on = withForceControl(true), raw = def;
+  def.walking.sole_stiffness_N_per_m = on.walking.sole_stiffness_N_per_m = 2e6;  // 4 x 5e5 N/m
+  raw.walking.servo_lead = false;
+  raw.walking.sole_stiffness_N_per_m = 0;
+  for (WalkParams* p : {&def, &on, &raw}) p->sample_rate_hz = 500;  // every control tick
+  const WalkResult r_def = runWalk(model(), def), r_on = runWalk(model(), on), r_raw = runWalk(model(), raw);
+  for (const WalkResult* r : {&r_def, &r_on}) {
     EXPECT_FALSE(r->fell);
     EXPECT_EQ(r->robot_steps, 30);
     EXPECT_LE(r->max_landing_error_m, 0.01);
@@ -110,12 +115,16 @@ TEST(ForceDifferenceControl, SoftensTouchDownAndKeepsTheWalkingCriteria) {
     EXPECT_LE(r->max_trunk_tilt_rad, 3 * SimTK::Pi / 180);
     EXPECT_LE(r->max_stance_slide_m, 0.005);
   }
-  // Measured: without it the swing foot hits the floor ~50 ms early at 600-900 N (servo lag
-  // and stance sag put it 0.8 mm low); with it the peak is 56 N mean, 130 N at most. The
-  // bounds sit between the two with a factor 2 either side.
-  const double f_on = peakTouchdownForce(r_on), f_off = peakTouchdownForce(r_off);
-  EXPECT_LT(f_on, 250) << "off: " << f_off;
-  EXPECT_GT(f_off, 300) << "on: " << f_on;
+  // Measured peaks: 95 N with the feed-forwards, 207 N with the force control too, 909 N without the
+  // feed-forwards (the swing foot 0.8 mm low, ~50 ms early: servo lag and stance sink). The
+  // bounds sit between with a factor > 1.2 either side.
+  const double f_def = peakTouchdownForce(r_def), f_on = peakTouchdownForce(r_on),
+               f_raw = peakTouchdownForce(r_raw);
+  EXPECT_LT(f_def, 250) << "raw: " << f_raw;
+  EXPECT_LT(f_on, 250) << "raw: " << f_raw;
+  EXPECT_GT(f_raw, 300) << "default: " << f_def;
+  // The landing error falls with them too (measured 0.11 mm against 0.92 mm).
+  EXPECT_LT(r_def.max_landing_error_m, 0.5 * r_raw.max_landing_error_m);
 }
 
 TEST(ForceDifferenceControl, HoldsWithATenTimesSmallerStep) {

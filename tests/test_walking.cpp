@@ -119,6 +119,44 @@ TEST(Walking, ResultsHoldWithATenTimesSmallerStep) {
   EXPECT_NEAR(a.max_trunk_tilt_rad, b.max_trunk_tilt_rad, 5e-4);
 }
 
+TEST(ServoLead, ConstantAccelerationLeadsByAccOverOmegaSquared) {
+  const double w = 60, zeta = 1, T = 0.005, a = 2.0;
+  double lead = 0;
+  for (int k = 0; k < 400; ++k) lead = duet::robot::stepServoLead(lead, a, a, w, zeta, T);
+  // 2 s against the 2 zeta / w = 33 ms time constant: converged to rounding.
+  EXPECT_NEAR(lead, a / (w * w), 1e-15);
+}
+
+TEST(ServoLead, TheServoThenTracksThePlan) {
+  // The prescribed servo qddot = w^2 (q_c - q) + 2 zeta w (qdot_c - qdot), integrated finely
+  // (1e-5 s, semi-implicit Euler), follows x = A sin(W t) with q_c = x + lead, qdot_c its
+  // derivative (the lead stepped every T, linear between): the error falls by more than 20x
+  // from the plain command's (x'' / w^2 at first order, 0.36 mm here).
+  const double w = 60, zeta = 1, T = 0.005, A = 0.015, W = 2 * SimTK::Pi * 1.5, h = 1e-5;
+  auto acc = [&](double t) { return -A * W * W * std::sin(W * t); };
+  auto trackError = [&](bool with_lead) {
+    double q = 0, u = A * W, lead0 = 0, lead1 = 0, err = 0;  // starts on the plan
+    if (with_lead) lead0 = lead1 = duet::robot::stepServoLead(0, acc(0), acc(0), w, zeta, 1.0);
+    for (int k = 0; k < int(2.0 / T); ++k) {
+      const double t0 = k * T;
+      lead0 = lead1;
+      if (with_lead) lead1 = duet::robot::stepServoLead(lead0, acc(t0), acc(t0 + T), w, zeta, T);
+      for (int j = 0; j < int(T / h + 0.5); ++j) {
+        const double t = t0 + j * h, s = (t - t0) / T;
+        const double qc = A * std::sin(W * t) + lead0 + s * (lead1 - lead0);
+        const double qdc = A * W * std::cos(W * t) + (lead1 - lead0) / T;
+        u += h * (w * w * (qc - q) + 2 * zeta * w * (qdc - u));
+        q += h * u;
+        if (t > 1.0) err = std::max(err, std::abs(q - A * std::sin(W * (t + h))));
+      }
+    }
+    return err;
+  };
+  const double plain = trackError(false), led = trackError(true);
+  EXPECT_GT(plain, 2e-4);
+  EXPECT_LT(led, plain / 20) << "plain " << plain;
+}
+
 TEST(WalkingBadInput, InfeasiblePlansAreRejectedBeforeSimulating) {
   using duet::robot::Foot;
   WalkParams p;

@@ -97,6 +97,12 @@ double stepForceDifferenceControl(double dz, double df_desired, double df_measur
   return std::clamp(dz, -limit, limit);
 }
 
+double stepServoLead(double lead, double a0, double a1, double w, double zeta, double T) {
+  const double tau = 2 * zeta / w;
+  const double e = std::exp(-T / tau);
+  return e * lead + (1 - e) * a0 / (w * w) + (a1 - a0) / (w * w) * (1 - tau * (1 - e) / T);
+}
+
 namespace {
 
 Eigen::Vector3d startCom(const Robot& robot, const SimTK::State& s) {
@@ -145,27 +151,33 @@ Eigen::Vector2d WalkingController::calcMeasuredZmp(const Robot& robot, const Sim
   return total > 0 ? Eigen::Vector2d(sum / total) : Eigen::Vector2d::Constant(std::nan(""));
 }
 
+double WalkingController::landingHeight(int side, double t) const {
+  const LandingParams& lp = params_.landing;
+  const double line = lp.descent_speed_m_s * (t_land_[side] - t);
+  const PlannedStep& step = plan_.steps()[std::size_t(land_step_[side])];
+  return t < t_land_[side] ? std::max(plan_.swingPosition(step, t).z(), line) : line;
+}
+
 Eigen::Isometry3d WalkingController::footTarget(int side, double t) const {
   const Foot foot = side == 0 ? Foot::Left : Foot::Right;
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   const PlannedStep* step = plan_.stepAt(t);
   // Force difference control: left -dz/2, right +dz/2 (Kajita 2010 eq. 16).
   const double dz = (side == 0 ? -0.5 : 0.5) * foot_dz_;
+  Eigen::Vector3d p;
   if (step && step->foot == foot && t >= step->t_liftoff) {
-    X.translation() = plan_.swingPosition(*step, t) + Eigen::Vector3d(0, 0, dz);
-    if (params_.stabilizer.enabled && params_.stabilizer.force_difference_control) {
-      // The servo lags a command by its acceleration / w^2: lead the swing by that much.
-      const double h = 1e-3;  // central difference on the polynomial: < 1e-7 m after the / w^2
-      const Eigen::Vector3d acc = (plan_.swingPosition(*step, t + h) - 2 * plan_.swingPosition(*step, t) +
-                                   plan_.swingPosition(*step, t - h)) / (h * h);
-      X.translation() += acc / (params_.servo_bandwidth_rad_s * params_.servo_bandwidth_rad_s);
-    }
+    p = plan_.swingPosition(*step, t);
     X.linear() = rotZ(plan_.swingYaw(*step, t));
-    return X;
+  } else {
+    const FootPose pose = plan_.footAt(foot, t);
+    p = Eigen::Vector3d(pose.p.x(), pose.p.y(), 0);
+    X.linear() = rotZ(pose.yaw) * rotY(ankle_offset_[side].x()) * rotX(ankle_offset_[side].y());
   }
-  const FootPose pose = plan_.footAt(foot, t);
-  X.translation() = Eigen::Vector3d(pose.p.x(), pose.p.y(), dz);
-  X.linear() = rotZ(pose.yaw) * rotY(ankle_offset_[side].x()) * rotX(ankle_offset_[side].y());
+  if (params_.landing.enabled) {
+    if (land_phase_[side] == LandPhase::Swing) p.z() = landingHeight(side, t);
+    if (land_phase_[side] == LandPhase::Landed) p.z() = 0;  // touched early: held there
+  }
+  X.translation() = p + foot_lead_[side] + Eigen::Vector3d(0, 0, dz - sink_ff_[side] + land_dz_[side]);
   return X;
 }
 
@@ -233,7 +245,7 @@ void WalkingController::updateForceDifference(const SimTK::State& state, const E
     if (!swinging) airborne_[side] = false;
     if (swinging && !down) airborne_[side] = landing_[side] = true;
     if (landing_[side] && fz[side] >= st.min_foot_force_N) landing_[side] = false;
-    if (landing_[side]) tracking = side;
+    if (landing_[side] && !params_.landing.enabled) tracking = side;
     // A foot that is down keeps a least load unless it is about to lift (its step's double
     // support, or a swing that has not left the ground yet).
     if (down && !(mover && !airborne_[side])) lo[side] = st.min_foot_force_N;
@@ -243,9 +255,9 @@ void WalkingController::updateForceDifference(const SimTK::State& state, const E
   const double total = std::max(fz[0], 0.0) + std::max(fz[1], 0.0);
   desired_fz_ = distributeFootForces(alpha, total, lo);
   if (tracking >= 0) {
-    // From lift-off until it carries its least load, a foot's sole follows its planned height
-    // (0 after the swing): dz integrates the measured error, so the stance sag, tilt and servo
-    // lag do not make it touch down early and hard.
+    // Without the landing control: from lift-off until it carries its least load, a foot's
+    // sole follows its planned height (0 after the swing): dz integrates the measured error,
+    // so the stance sag, tilt and servo lag do not make it touch down early and hard.
     const double z_plan = step && int(step->foot) == tracking && t >= step->t_liftoff
                               ? plan_.swingPosition(*step, t).z()
                               : 0.0;
@@ -261,8 +273,50 @@ void WalkingController::updateForceDifference(const SimTK::State& state, const E
                                         st.max_force_difference_offset_m);
 }
 
-void WalkingController::replan(const SimTK::State& s, const RobotSensors& sensors) {
-  const double t = s.getTime();
+void WalkingController::updateLanding(const SimTK::State& state, const std::array<double, 2>& fz,
+                                      double t, double T) {
+  const LandingParams& lp = params_.landing;
+  const PlannedStep* step = plan_.stepAt(t);
+  const double t_s = state.getTime();  // the measurement's time, a fraction of a tick after t
+  for (int side = 0; side < 2; ++side) {
+    const bool swinging = step && int(step->foot) == side && t >= step->t_liftoff;
+    const bool down = fz[side] >= lp.touch_force_N;
+    LandPhase& phase = land_phase_[side];
+    double& dz = land_dz_[side];
+    if (phase == LandPhase::Landed && !swinging) phase = LandPhase::Ground;
+    if (phase == LandPhase::Ground && swinging && !down) {  // lifted
+      phase = LandPhase::Swing;
+      land_step_[side] = step->index;
+      t_land_[side] = step->t_landing;
+    }
+    if (phase != LandPhase::Swing) {
+      dz -= T / lp.settle_time_constant_s * dz;
+      continue;
+    }
+    // The sole's lowest corner (flat foot: the box's bottom face) against the planned height.
+    const SimTK::Transform X_WS = robot_.findLinkTransformInGround(state, ReemcNames::sole[side]);
+    const double outward = side == 0 ? 1.0 : -1.0;
+    double z_low = SimTK::Infinity;
+    for (const double sx : {-1.0, 1.0})
+      for (const double sy : {-1.0, 1.0})
+        z_low = std::min(z_low, (X_WS * SimTK::Vec3(plan_.gait().zmp_forward_m + sx * lp.sole_half_length_m,
+                                                     outward * plan_.gait().zmp_outward_m + sy * lp.sole_half_width_m,
+                                                     0))[2]);
+    if (down) {
+      // Touch-down: hold the sole where it is, pressed by the touch force; the lead's vertical
+      // part is dropped (the ground now holds the foot).
+      const double preload = params_.sole_stiffness_N_per_m > 0 ? lp.touch_force_N / params_.sole_stiffness_N_per_m : 0;
+      dz += z_low - preload;
+      foot_lead_[side].z() = foot_acc_[side].z() = 0;
+      phase = swinging ? LandPhase::Landed : LandPhase::Ground;
+    } else {
+      dz -= T / lp.track_time_constant_s * (z_low - landingHeight(side, t_s));
+    }
+    dz = std::clamp(dz, -lp.max_offset_m, lp.max_offset_m);
+  }
+}
+
+void WalkingController::replan(const SimTK::State& s, const RobotSensors& sensors, double t) {
   const double T = params_.preview.period_s;
   const StabilizerParams& st = params_.stabilizer;
   const Eigen::Vector3d com = toEigen(robot_.calcCenterOfMass(s));
@@ -305,6 +359,26 @@ void WalkingController::replan(const SimTK::State& s, const RobotSensors& sensor
     if (st.force_difference_control) updateForceDifference(s, p_now, fz, t, T);
   }
 
+  if (params_.landing.enabled) updateLanding(s, fz, t, T);
+
+  // Sole compliance feed-forward for the targets at t + T: each foot's share of the measured
+  // weight from the plan's ZMP reference, over the sole stiffness.
+  if (params_.sole_stiffness_N_per_m > 0) {
+    const double t1 = t + T;
+    const GaitParams& g = plan_.gait();
+    const Eigen::Vector2d p_l = calcFootZmpPoint(plan_.footAt(Foot::Left, t1), Foot::Left, g);
+    const Eigen::Vector2d p_r = calcFootZmpPoint(plan_.footAt(Foot::Right, t1), Foot::Right, g);
+    const double alpha = calcLeftForceShare(plan_.zmpReference(t1), p_l, p_r);
+    // The weight on the soles, low-passed: the measured total itself would close a loop of
+    // gain 1 through the sole spring (the feet commanded lower the more they carry: 590
+    // landing events in 30 steps at the 2 ms step, measured).
+    const double total = std::max(fz[0], 0.0) + std::max(fz[1], 0.0);
+    if (!(weight_N_ > 0)) weight_N_ = total;
+    weight_N_ += T / params_.weight_time_constant_s * (total - weight_N_);
+    sink_ff_ = {alpha * weight_N_ / params_.sole_stiffness_N_per_m,
+                (1 - alpha) * weight_N_ / params_.sole_stiffness_N_per_m};
+  }
+
   // Pelvis: upright, yaw between the feet, placed so the whole-body COM lands on com_cmd.
   const double yaw = 0.5 * (plan_.footAt(Foot::Left, t).yaw + plan_.footAt(Foot::Right, t).yaw);
   Eigen::Isometry3d X_WB_cmd = Eigen::Isometry3d::Identity();
@@ -312,6 +386,34 @@ void WalkingController::replan(const SimTK::State& s, const RobotSensors& sensor
   const Eigen::Vector3d offset_W = X_WB_cmd.linear() * com_offset_B_;
   X_WB_cmd.translation() =
       Eigen::Vector3d(com_cmd.x() - offset_W.x(), com_cmd.y() - offset_W.y(), params_.pelvis_height_m);
+  if (params_.servo_lead) {
+    // Feet: the plan's acceleration at t + T (0 on the ground); pelvis: the preview COM's.
+    const double w = params_.servo_bandwidth_rad_s, zeta = params_.servo_damping_ratio;
+    const double t1 = t + T;
+    const PlannedStep* step = plan_.stepAt(t1);
+    for (int side = 0; side < 2; ++side) {
+      Eigen::Vector3d acc = Eigen::Vector3d::Zero();
+      if (step && int(step->foot) == side && t1 >= step->t_liftoff) {
+        const double h = 1e-3;  // central difference on the polynomial: < 1e-7 m after the / w^2
+        acc = (plan_.swingPosition(*step, t1 + h) - 2 * plan_.swingPosition(*step, t1) +
+               plan_.swingPosition(*step, t1 - h)) / (h * h);
+      }
+      if (params_.landing.enabled) {
+        const double h = 1e-3;
+        acc.z() = land_phase_[side] != LandPhase::Swing
+                      ? 0.0  // on the ground, or held where it touched
+                      : (landingHeight(side, t1 + h) - 2 * landingHeight(side, t1) + landingHeight(side, t1 - h)) / (h * h);
+      }
+      for (int a = 0; a < 3; ++a)
+        foot_lead_[side][a] = stepServoLead(foot_lead_[side][a], foot_acc_[side][a], acc[a], w, zeta, T);
+      foot_acc_[side] = acc;
+    }
+    const Eigen::Vector2d acc(axes_[0].state()[2], axes_[1].state()[2]);
+    for (int a = 0; a < 2; ++a)
+      pelvis_lead_[a] = stepServoLead(pelvis_lead_[a], pelvis_acc_[a], acc[a], w, zeta, T);
+    pelvis_acc_ = acc;
+    X_WB_cmd.translation().head<2>() += pelvis_lead_;
+  }
 
   status_.ik_ok = true;
   q_target_prev_ = q_target_;
@@ -337,12 +439,21 @@ void WalkingController::update(const SimTK::State& s, const RobotSensors& sensor
   const double t = s.getTime();
   const double T = params_.preview.period_s;
   if (t + 1e-9 >= t_next_update_) {
-    replan(s, sensors);
-    t_last_update_ = t;
-    t_next_update_ = t_last_update_ + T;
+    // On the grid: at a 2 ms tick the 5 ms updates fall at 0, 6, 10, 16, ... ms. Timing them
+    // from the tick instead (targets for tick + T, next update a period after the tick) made
+    // every period last 6 ms while the commands' velocity assumed 5: the joints ran ~4 ms
+    // ahead of the plan (1.5 mm at the swing foot's top speed, measured).
+    const double t_grid = t_next_update_ + T * std::floor((t + 1e-9 - t_next_update_) / T);
+    replan(s, sensors, t_grid);
+    t_last_update_ = t_grid;
+    t_next_update_ = t_grid + T;
   }
-  // Between updates, ramp from the previous target to the new one over one period.
-  const double a = std::clamp((t - t_last_update_) / T, 0.0, 1.0);
+  if (t_prev_tick_ >= 0) tick_ = t - t_prev_tick_;
+  t_prev_tick_ = t;
+  // Between updates, ramp from the previous target to the new one over one period, evaluated
+  // where the commands will act (one tick on).
+  const double t_act = t + (params_.compensate_command_delay ? tick_ : 0.0);
+  const double a = std::clamp((t_act - t_last_update_) / T, 0.0, 2.0);
   for (int i = 0; i < 12; ++i) {
     q_c[leg_index_[i]] = q_target_prev_[i] + a * (q_target_[i] - q_target_prev_[i]);
     qdot_c[leg_index_[i]] = (q_target_[i] - q_target_prev_[i]) / T;

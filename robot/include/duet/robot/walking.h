@@ -52,7 +52,6 @@ struct StabilizerParams {
   /// Foot force difference control (Kajita 2010 eq. 15-16): the reference ZMP distributed into
   /// per-foot vertical forces (calcLeftForceShare), and the feet's relative height dz driven by
   /// d(dz)/dt = ((f_Ld - f_Rd) - (f_L - f_R)) / D - dz / T; left foot -dz/2, right +dz/2.
-  /// With it on the swing foot also leads its plan by the servo lag (WalkingParams).
   bool force_difference_control = false;  ///< off by default: see docs/parameters.md
   double force_difference_damping_N_s_per_m = 4e4;  ///< D; see docs/parameters.md
   double force_difference_time_constant_s = 1.5;    ///< T, hrpsys eefm_pos_time_const_support
@@ -83,13 +82,68 @@ std::array<double, 2> distributeFootForces(double alpha, double total_N,
 double stepForceDifferenceControl(double dz, double df_desired, double df_measured, double D,
                                   double T, double dt, double limit);
 
+/// The swing foot's landing: a closed loop on its measured sole height through the swing and
+/// a velocity-limited descent after the planned landing until the sole carries touch_force_N,
+/// then the foot holds the height it touched at (see WalkingController::updateLanding).
+struct LandingParams {
+  /// Off by default: on the 30-s box step at the 2 ms step it gave 35 landing events for 30
+  /// steps, 72 N mean / 387 N max touch-down force (side steps touch early on a tilted sole
+  /// corner and the hold then presses it); at 0.2 ms 30 events and 9 / 29 N (measured).
+  bool enabled = false;
+  /// The measured height error (sole z - planned z) is integrated into the foot's height
+  /// offset with this time constant, lift-off to touch-down (hrpsys-base
+  /// eefm_pos_time_const_swing is 0.08 s; see docs/parameters.md).
+  double track_time_constant_s = 0.04;
+  /// Touch-down: the sole's vertical force reaches this (the stabilizer's contact threshold).
+  double touch_force_N = 20;
+  /// After the planned landing a foot not yet down descends at this speed.
+  double descent_speed_m_s = 0.001;
+  /// A grounded foot's offset decays with this time constant (hrpsys-base
+  /// eefm_pos_time_const_support 1.5 s).
+  double settle_time_constant_s = 1.5;
+  double max_offset_m = 0.01;  ///< |offset| clamp
+  /// The sole's contact box about its centre (GaitParams zmp_forward_m / zmp_outward_m from
+  /// the sole origin): 0.210 x 0.14 m (reemc.urdf). The height tracked is its lowest corner.
+  double sole_half_length_m = 0.105, sole_half_width_m = 0.07;
+};
+
+/// The lead that makes a prescribed servo (JointServo: qddot = w^2 (q_c - q) + 2 zeta w (qdot_c
+/// - qdot)) track x exactly when commanded q_c = x + lead, qdot_c = d/dt q_c: its inverse is
+/// 1 + (s^2 / w^2) / (1 + 2 zeta s / w), so lead is xddot / w^2 through a first-order low-pass
+/// of time constant 2 zeta / w. One step T of that low-pass, exact for an acceleration linear
+/// from a0 to a1 over the step; returns the new lead (units of x).
+double stepServoLead(double lead, double a0, double a1, double w, double zeta, double T);
+
 struct WalkingParams {
   GaitParams gait;
   StepLimits limits;
   PreviewParams preview;          ///< com_height_m is replaced at start-up by the model's
   double pelvis_height_m = 0.80;  ///< constant pelvis height over the ground while walking
-  /// The joint servos' bandwidth (ServoParams): the swing foot leads its plan by acc / w^2.
+  /// The joint servos (ServoParams), for the servo-lag feed-forward.
   double servo_bandwidth_rad_s = ServoParams{}.bandwidth_rad_s;
+  double servo_damping_ratio = ServoParams{}.damping_ratio;
+  /// Servo-lag feed-forward: the feet and the pelvis are commanded at plan + lead, lead the
+  /// planned acceleration through stepServoLead (the servo's exact inverse), so the joints
+  /// track the plan instead of lagging it by acc / w^2 - 2 zeta jerk / w^3 + ... (the swing
+  /// foot arrived 0.3-0.5 mm low and 40-55 ms early without it).
+  bool servo_lead = true;
+  /// Sole compliance feed-forward: the vertical contact stiffness of one sole (N/m; 4 corners
+  /// x 5e5, coupling::GroundContactParams). Each foot is commanded f_d / k lower, f_d its share
+  /// of the measured weight from the plan's ZMP reference (calcLeftForceShare), so the stance
+  /// foot's sink (0.37 mm in single support) does not put the swing foot below the floor and
+  /// it touches down with no load at its planned landing time. 0: off. Off by default for now:
+  /// with 2e6 the 30-s box step's touch-down force falls from 368 to 95 N max and its landing
+  /// error from 0.51 to 0.11 mm, but a lifting foot unloads ~40 ms earlier, which the trial
+  /// tests' lift-off timing bounds (tests/test_trial.cpp, test_metrics.cpp) do not allow yet.
+  double sole_stiffness_N_per_m = 0;
+  /// Low-pass of the measured total sole force the feed-forward distributes (s).
+  double weight_time_constant_s = 1.0;
+  /// The commands act from the next control tick (CoSimulation::advance): evaluate them one
+  /// tick ahead. Off by default: without the landing control it doubled the touch-down force
+  /// (34 against 16 N mean) and changed nothing else (measured); the landing control's height
+  /// tracking needs it.
+  bool compensate_command_delay = false;
+  LandingParams landing;
   StabilizerParams stabilizer;
 };
 
@@ -136,12 +190,15 @@ class WalkingController {
                                          std::array<double, 2>& fz);
 
  private:
-  void replan(const SimTK::State& s, const RobotSensors& sensors);
+  /// One walking period from grid time t (<= s's time, by less than a control tick): the
+  /// targets for t + T.
+  void replan(const SimTK::State& s, const RobotSensors& sensors, double t);
   void updateHandShift(const SimTK::State& s, const RobotSensors& sensors,
                        const Eigen::Vector2d& p_ref, double normal_force);
   void updateAnkleDamping(const RobotSensors& sensors, const std::array<double, 2>& fz, double T);
   void updateForceDifference(const SimTK::State& s, const Eigen::Vector2d& p_d, const std::array<double, 2>& fz,
                              double t, double T);
+  void updateLanding(const SimTK::State& s, const std::array<double, 2>& fz, double t, double T);
   Eigen::Isometry3d footTarget(int side, double t) const;
 
   const Robot& robot_;
@@ -152,13 +209,34 @@ class WalkingController {
   std::array<PreviewAxis, 2> axes_;
   std::array<int, 12> leg_index_{};  ///< encoder indices of the 12 leg joints (left 6, right 6)
   Eigen::Matrix<double, 12, 1> q_target_prev_, q_target_;
+  /// The walking period's grid, t0 + k T: the targets are for grid times and the commands
+  /// interpolate between them, whatever the control tick (T need not be a multiple of it).
   double t_next_update_ = 0, t_last_update_ = 0;
   Eigen::Vector2d hand_shift_ = Eigen::Vector2d::Zero();
   std::array<Eigen::Vector2d, 2> ankle_offset_{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
   double foot_dz_ = 0;  ///< force difference control: right foot above left, m
   std::array<double, 2> desired_fz_{0, 0};
+  std::array<double, 2> sink_ff_{0, 0};  ///< sole compliance feed-forward per foot, m (>= 0)
+  double weight_N_ = 0;                  ///< low-passed total sole force, N
+  /// Servo-lag feed-forward: per foot (x, y, z) and pelvis (x, y), the lead and the planned
+  /// acceleration it was last stepped with.
+  std::array<Eigen::Vector3d, 2> foot_lead_{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  std::array<Eigen::Vector3d, 2> foot_acc_{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  Eigen::Vector2d pelvis_lead_ = Eigen::Vector2d::Zero(), pelvis_acc_ = Eigen::Vector2d::Zero();
   std::array<bool, 2> airborne_{false, false};  ///< left the ground in its step's swing
   std::array<bool, 2> landing_{false, false};   ///< in the air or landed, not yet loaded
+  /// Landing control per foot: on the ground, swinging (tracking its plan), descending after
+  /// its planned landing, or touched down before its plan's swing ended (held there); and its
+  /// sole height offset, m.
+  enum class LandPhase { Ground, Swing, Descend, Landed };
+  std::array<LandPhase, 2> land_phase_{LandPhase::Ground, LandPhase::Ground};
+  std::array<double, 2> land_dz_{0, 0};
+  std::array<int, 2> land_step_{0, 0};       ///< the step a swinging foot is in
+  std::array<double, 2> t_land_{0, 0};       ///< and its planned landing
+  /// A swinging foot's planned sole height: the plan's, but never below a descent at
+  /// LandingParams::descent_speed_m_s reaching 0 at the planned landing (and going on below).
+  double landingHeight(int side, double t) const;
+  double t_prev_tick_ = -1, tick_ = 0;
   Eigen::Vector3d com_offset_B_ = Eigen::Vector3d::Zero();  ///< whole-body COM from the pelvis
   WalkingStatus status_;
   bool started_ = false;
