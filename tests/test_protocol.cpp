@@ -78,7 +78,8 @@ TEST(Protocol, LargePopulationFollowsTheSurveyStatistics) {
   EXPECT_NEAR(h["female"] / n["female"], 1.629, 4 * 0.064 / std::sqrt(n["female"]));
   EXPECT_NEAR(m["male"] / n["male"], 85.5, 4 * 14.2 / std::sqrt(n["male"]));
   EXPECT_NEAR(age / 4000, 30.2, 4 * 4.9 / std::sqrt(4000.0) + 0.05);  // + rounding to whole years
-  // Arm stiffness: log-normal (sigma 0.25) times 1 + 0.1 (3 - robot level); reaction time:
+  // Arm stiffness: log-normal (sigma 0.15, truncated at 2 sigma) times 1 + 0.1 (3 - robot
+  // level); reaction time:
   // log-normal (sigma 0.1). Means of the logs within 4 standard errors.
   std::map<int, std::pair<double, int>> log_k;
   double log_rt = 0, log_rt2 = 0;
@@ -88,7 +89,11 @@ TEST(Protocol, LargePopulationFollowsTheSurveyStatistics) {
     log_rt += std::log(p.reaction_time_scale), log_rt2 += std::pow(std::log(p.reaction_time_scale), 2);
   }
   for (const auto& [level, sc] : log_k)
-    EXPECT_NEAR(sc.first / sc.second, std::log(1 + 0.1 * (3 - level)), 4 * 0.25 / std::sqrt(sc.second)) << level;
+    EXPECT_NEAR(sc.first / sc.second, std::log(1 + 0.1 * (3 - level)), 4 * 0.15 / std::sqrt(sc.second)) << level;
+  for (const auto& p : ps) {  // the truncation: within e^(+-0.3) of the level's factor
+    EXPECT_LE(p.arm_stiffness_scale, std::exp(0.3) * (1 + 0.1 * (3 - p.robot_experience)) + 1e-12);
+    EXPECT_GE(p.arm_stiffness_scale, std::exp(-0.3) * (1 + 0.1 * (3 - p.robot_experience)) - 1e-12);
+  }
   EXPECT_NEAR(log_rt / 4000, 0.0, 4 * 0.1 / std::sqrt(4000.0));
   EXPECT_NEAR(std::sqrt(log_rt2 / 4000), 0.1, 0.01);  // SE of a sd: sigma / sqrt(2 n) = 0.001
   // Counts for other sizes: largest-remainder apportionment of the study's proportions.

@@ -66,7 +66,7 @@ constexpr Body kFemale{1.629, 0.064, 67.8, 11.2};
 constexpr double kThresholdSigma = 0.3;
 // Inter-individual spreads (log-normal sigma) of arm stiffness and reaction time, and the
 // stiffening of a follower new to robots (co-contraction in unfamiliar dynamics): docs/protocol.md.
-constexpr double kStiffnessSigma = 0.25;
+constexpr double kStiffnessSigma = 0.15;  // z truncated to +-2: max/min 1.8 (about twofold)
 constexpr double kReactionSigma = 0.1;
 constexpr double kStiffnessPerRobotLevel = 0.1;
 
@@ -176,7 +176,7 @@ std::vector<Participant> sampleParticipants(int n, std::uint64_t seed) {
     p.displacement_threshold_factor = std::exp(kThresholdSigma * rng.normal());
     p.torso_threshold_factor = std::exp(kThresholdSigma * rng.normal());
     // A separate stream, so that adding these left the population's other draws unchanged.
-    p.arm_stiffness_scale = std::exp(kStiffnessSigma * body_rng.normal()) *
+    p.arm_stiffness_scale = std::exp(kStiffnessSigma * truncatedNormal(body_rng, 0, 1, -2, 2)) *
                             (1 + kStiffnessPerRobotLevel * (3 - p.robot_experience));
     p.reaction_time_scale = std::exp(kReactionSigma * body_rng.normal());
     for (int block = 1; block <= 3; ++block) {
