@@ -2,6 +2,8 @@
 #include "duet/robot/robot.h"
 #include "duet/robot/joint_servo.h"
 
+#include <Eigen/Cholesky>
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -249,46 +251,7 @@ bool Robot::isAloneInSystem(const SimTK::State& s) const {
   return n == s.getNU() && matter_.getNumBodies() == int(bodies_.size()) + 1;  // + Ground
 }
 
-namespace {
-
-/// Solves M x = b for a symmetric positive-definite 6x6 M (Cholesky).
-SimTK::Vec6 solveSpd6(const SimTK::Mat66& M, const SimTK::Vec6& b) {
-  double L[6][6] = {};
-  for (int j = 0; j < 6; ++j) {
-    double d = M(j, j);
-    for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
-    L[j][j] = std::sqrt(d);
-    for (int i = j + 1; i < 6; ++i) {
-      double v = M(i, j);
-      for (int k = 0; k < j; ++k) v -= L[i][k] * L[j][k];
-      L[i][j] = v / L[j][j];
-    }
-  }
-  double y[6];
-  for (int i = 0; i < 6; ++i) {
-    double v = b[i];
-    for (int k = 0; k < i; ++k) v -= L[i][k] * y[k];
-    y[i] = v / L[i][i];
-  }
-  SimTK::Vec6 x;
-  for (int i = 5; i >= 0; --i) {
-    double v = y[i];
-    for (int k = i + 1; k < 6; ++k) v -= L[k][i] * x[k];
-    x[i] = v / L[i][i];
-  }
-  return x;
-}
-
-}  // namespace
-
-void Robot::calcAccelerations(const SimTK::State& s, const SimTK::Vector& mobilityForces,
-                              const SimTK::Vector_<SimTK::SpatialVec>& bodyForces, SimTK::Vector& udot,
-                              SimTK::Vector_<SimTK::SpatialVec>& A_GB) const {
-  using SimTK::Mat33;
-  using SimTK::SpatialVec;
-  using SimTK::Vec3;
-  if (!isAloneInSystem(s))
-    throw std::logic_error("Robot::calcAccelerations: the system has mobilities besides the robot's");
+void Robot::fillServoAccelerations(const SimTK::State& s, SimTK::Vector& udot) const {
   const int nu = s.getNU();
   if (udot.size() != nu) udot.resize(nu);
   double* ud = udot.updContiguousScalarData();
@@ -300,9 +263,9 @@ void Robot::calcAccelerations(const SimTK::State& s, const SimTK::Vector& mobili
     if (slots[i].u >= 0)
       ud[slots[i].u] = servoAcceleration(servo_, commands_->q[i], commands_->qdot[i], q[slots[i].q],
                                          u[slots[i].u]);
-  // Body accelerations A0 with the joints' accelerations and the base's at zero.
-  matter_.calcBodyAccelerationFromUDot(s, udot, A_GB);
-  if (weld_base_) return;
+}
+
+const std::vector<Robot::BodyMass>& Robot::bodyMasses(const SimTK::State& s) const {
   if (body_mass_.empty())
     for (SimTK::MobilizedBodyIndex b : bodies_) {
       const SimTK::MobilizedBody& body = matter_.getMobilizedBody(b);
@@ -310,6 +273,22 @@ void Robot::calcAccelerations(const SimTK::State& s, const SimTK::Vector& mobili
       body_mass_.push_back(
           BodyMass{b, &body, mp.getMass(), mp.getMassCenter(), mp.calcCentralInertia().toMat33()});
     }
+  return body_mass_;
+}
+
+void Robot::calcAccelerations(const SimTK::State& s, const SimTK::Vector& mobilityForces,
+                              const SimTK::Vector_<SimTK::SpatialVec>& bodyForces, SimTK::Vector& udot,
+                              SimTK::Vector_<SimTK::SpatialVec>& A_GB) const {
+  using SimTK::Mat33;
+  using SimTK::SpatialVec;
+  using SimTK::Vec3;
+  if (!isAloneInSystem(s))
+    throw std::logic_error("Robot::calcAccelerations: the system has mobilities besides the robot's");
+  fillServoAccelerations(s, udot);
+  // Body accelerations A0 with the joints' accelerations and the base's at zero.
+  matter_.calcBodyAccelerationFromUDot(s, udot, A_GB);
+  if (weld_base_) return;
+  const std::vector<BodyMass>& body_mass = bodyMasses(s);
   // The base's acceleration D (about its origin O, Ground) adds the rigid field
   // [D_alpha; D_a + D_alpha x (p_B - p_O)] to every body. Newton-Euler for the whole robot about O:
   // sum of the bodies' momentum rates = sum of the applied forces, so
@@ -321,9 +300,9 @@ void Robot::calcAccelerations(const SimTK::State& s, const SimTK::Vector& mobili
   double m = 0, mc[3] = {0, 0, 0}, I_O[3][3] = {}, res[6] = {0, 0, 0, 0, 0, 0};
   const SpatialVec* A0 = &static_cast<const SimTK::Vector_<SpatialVec>&>(A_GB)[0];
   const SpatialVec* F_B = &bodyForces[0];
-  origins_.resize(body_mass_.size());
-  for (std::size_t k = 0; k < body_mass_.size(); ++k) {
-    const BodyMass& b = body_mass_[k];
+  origins_.resize(body_mass.size());
+  for (std::size_t k = 0; k < body_mass.size(); ++k) {
+    const BodyMass& b = body_mass[k];
     const SimTK::Transform& X_GB = b.body->getBodyTransform(s);
     const double* R = &X_GB.R().asMat33()(0, 0);  // column-major: R(i, j) = R[i + 3 j]
     const Vec3 w_ = b.body->getBodyVelocity(s)[0];
@@ -377,7 +356,7 @@ void Robot::calcAccelerations(const SimTK::State& s, const SimTK::Vector& mobili
   const Mat33 C = SimTK::crossMat(Vec3(mc[0], mc[1], mc[2]));
   const Mat33 blocks[2][2] = {{I_O_mat, C}, {-C, m * Mat33(1)}};
   // In the Free mobilizer's u (the base's angular and linear velocity in its frame F).
-  SimTK::Mat66 M_F;
+  Eigen::Matrix<double, 6, 6> M_F;
   for (int a = 0; a < 2; ++a)
     for (int b = 0; b < 2; ++b) {
       const Mat33 block = ~R_GF_ * blocks[a][b] * R_GF_;
@@ -386,19 +365,20 @@ void Robot::calcAccelerations(const SimTK::State& s, const SimTK::Vector& mobili
     }
   const int u0 = root.getFirstUIndex(s);
   const double* f_u = mobilityForces.getContiguousScalarData();
-  SimTK::Vec6 rhs;
+  Eigen::Matrix<double, 6, 1> rhs;
   const Vec3 rhs_angular = ~R_GF_ * residual[0], rhs_linear = ~R_GF_ * residual[1];
   for (int i = 0; i < 3; ++i) {
     rhs[i] = rhs_angular[i] + f_u[u0 + i];
     rhs[3 + i] = rhs_linear[i] + f_u[u0 + 3 + i];
   }
-  const SimTK::Vec6 base = solveSpd6(M_F, rhs);
+  const Eigen::Matrix<double, 6, 1> base = M_F.llt().solve(rhs);  // M_F: symmetric positive definite
+  double* ud = udot.updContiguousScalarData();
   for (int i = 0; i < 6; ++i) ud[u0 + i] = base[i];
   const Vec3 alpha = R_GF_ * Vec3(base[0], base[1], base[2]);
   const Vec3 a_O = R_GF_ * Vec3(base[3], base[4], base[5]);
   SpatialVec* A = &A_GB[0];
-  for (std::size_t k = 0; k < body_mass_.size(); ++k)
-    A[body_mass_[k].index] += SpatialVec(alpha, a_O + alpha % origins_[k]);
+  for (std::size_t k = 0; k < body_mass.size(); ++k)
+    A[body_mass[k].index] += SpatialVec(alpha, a_O + alpha % origins_[k]);
 }
 
 std::vector<double> Robot::calcServoTorques(const SimTK::State& s, const SimTK::Vector& udot) const {

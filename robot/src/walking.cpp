@@ -105,6 +105,13 @@ double stepServoLead(double lead, double a0, double a1, double w, double zeta, d
 
 namespace {
 
+/// f'' at t by central difference, h = 1 ms: on the swing polynomial < 1e-7 m after the / w^2.
+template <class F>
+auto secondDifference(F&& f, double t) {
+  const double h = 1e-3;
+  return decltype(f(t))((f(t + h) - 2 * f(t) + f(t - h)) / (h * h));
+}
+
 Eigen::Vector3d startCom(const Robot& robot, const SimTK::State& s) {
   return toEigen(robot.calcCenterOfMass(s));
 }
@@ -393,17 +400,12 @@ void WalkingController::replan(const SimTK::State& s, const RobotSensors& sensor
     const PlannedStep* step = plan_.stepAt(t1);
     for (int side = 0; side < 2; ++side) {
       Eigen::Vector3d acc = Eigen::Vector3d::Zero();
-      if (step && int(step->foot) == side && t1 >= step->t_liftoff) {
-        const double h = 1e-3;  // central difference on the polynomial: < 1e-7 m after the / w^2
-        acc = (plan_.swingPosition(*step, t1 + h) - 2 * plan_.swingPosition(*step, t1) +
-               plan_.swingPosition(*step, t1 - h)) / (h * h);
-      }
-      if (params_.landing.enabled) {
-        const double h = 1e-3;
+      if (step && int(step->foot) == side && t1 >= step->t_liftoff)
+        acc = secondDifference([&](double t) { return plan_.swingPosition(*step, t); }, t1);
+      if (params_.landing.enabled)
         acc.z() = land_phase_[side] != LandPhase::Swing
                       ? 0.0  // on the ground, or held where it touched
-                      : (landingHeight(side, t1 + h) - 2 * landingHeight(side, t1) + landingHeight(side, t1 - h)) / (h * h);
-      }
+                      : secondDifference([&](double t) { return landingHeight(side, t); }, t1);
       for (int a = 0; a < 3; ++a)
         foot_lead_[side][a] = stepServoLead(foot_lead_[side][a], foot_acc_[side][a], acc[a], w, zeta, T);
       foot_acc_[side] = acc;

@@ -165,6 +165,9 @@ class Robot {
     SimTK::Mat33 I_C_B;  ///< central inertia in the body frame
   };
   mutable std::vector<BodyMass> body_mass_;               ///< filled on first use
+  /// udot with every servoed joint at its servo law and the base's six at zero.
+  void fillServoAccelerations(const SimTK::State& s, SimTK::Vector& udot) const;
+  const std::vector<BodyMass>& bodyMasses(const SimTK::State& s) const;  ///< filled on first use
   mutable std::vector<SimTK::Vec3> origins_;              ///< calcAccelerations' work buffer
   ImuSensor imu_;
   std::array<ForceTorqueSensor, 2> ankle_, wrist_;
