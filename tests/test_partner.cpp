@@ -212,3 +212,31 @@ TEST(Partner, AMisheardCountIsOverruledByTheRobotsFoot) {
 }
 
 }  // namespace
+
+namespace {
+
+// Protocol seed 1, participant 21's TR+SC trial: the count "one" is misheard as "two" (the 2 %
+// rate) just after the robot's left foot lifts, before the follower can see it move. Taken at
+// once, the count against the pattern made the follower step with the wrong foot, and the
+// hands pulled it off its feet 4 s later. A step the follower does not expect now waits for
+// more evidence (human.unexpected_step_ratio): the robot's foot, seen 0.27 s later, decides.
+TEST(Partner, ACountAgainstThePatternWaitsForTheRobotsFoot) {
+  const std::vector<std::pair<std::string, std::string>> participant{
+      {"human.arm_stiffness_scale", "1.04664822"}, {"human.dance_experience", "2"},
+      {"human.displacement_threshold_m", "0.00486863151"}, {"human.force_weber_fraction", "0.0601927555"},
+      {"human.height_m", "1.7461927"}, {"human.mass_kg", "88.9912536"},
+      {"human.prior_exposure_steps", "360"}, {"human.reaction_time_scale", "1.11956023"},
+      {"human.sex", "male"}, {"human.torso_threshold_rad", "0.0399133262"}, {"trial.seed", "1002137"}};
+  const auto r = runTrial("TR+SC", participant);
+  ASSERT_TRUE(r.follower.present);
+  EXPECT_FALSE(r.follower.fell);
+  EXPECT_EQ(r.follower.wrong_steps, 0);
+  EXPECT_GE(rightSteps(r), r.robot_steps - 1);
+
+  auto hasty = participant;
+  hasty.push_back({"human.unexpected_step_ratio", "1"});  // the first percept decides
+  const auto h = runTrial("TR+SC", hasty);
+  EXPECT_TRUE(h.follower.fell || h.follower.wrong_steps > 0);
+}
+
+}  // namespace

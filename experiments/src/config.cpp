@@ -188,6 +188,8 @@ const std::vector<Key>& keys() {
       ranged("human.step_height_m", 0, 0.2, [](WalkParams& p) -> double& { return p.partner.follower.balance.step_height_m; }),
       ranged("human.swing_s", 0.2, 1.5, [](WalkParams& p) -> double& { return p.partner.follower.balance.swing_s; }),
       ranged("human.weight_shift_s", 0, 1, [](WalkParams& p) -> double& { return p.partner.follower.balance.weight_shift_s; }),
+      ranged("human.unexpected_step_ratio", 1, 1e6, [](WalkParams& p) -> double& { return p.partner.follower.unexpected_step_ratio; }),
+      ranged("human.unexpected_wait_s", 0, 2, [](WalkParams& p) -> double& { return p.partner.follower.unexpected_wait_s; }),
       ranged("human.capture_gain", 0, 3, [](WalkParams& p) -> double& { return p.partner.follower.capture_gain; }),
       ranged("human.measured_blend_per_s", 0, 1000, [](WalkParams& p) -> double& { return p.partner.follower.balance.measured_blend_per_s; }),
       ranged("human.dcm_gain_per_s", 0.1, 50, [](WalkParams& p) -> double& { return p.partner.follower.balance.dcm_gain_per_s; }),

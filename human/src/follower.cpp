@@ -111,10 +111,11 @@ void Follower::decide(const FollowerInput& in, FollowerOutput& out) {
     // hand force or spoken count to step with it.
     if (!go_ && pc.channel != "torso") {
       go_ = true;
+      go_since_ = t;
       go_channel_ = pc.channel;
     }
   }
-  if (go_ && !stepping_ && balance_.isStanding(t)) {
+  if (go_ && !stepping_ && balance_.isStanding(t) && evidenceSuffices(t)) {
     const int h = decision_.best();
     step_foot_ = pattern_[std::size_t(h)].foot;
     balance_.startStep(step_foot_, stepTarget(h), t);
@@ -133,6 +134,14 @@ void Follower::decide(const FollowerInput& in, FollowerOutput& out) {
       go_ = stepping_ = false;
     }
   }
+}
+
+bool Follower::evidenceSuffices(double t) const {
+  const int n = int(pattern_.size());
+  const int expected = ((expected_ % n) + n) % n;
+  const int h = decision_.best();
+  if (h == expected || t - go_since_ >= p_.unexpected_wait_s) return true;
+  return decision_.logPosterior(h) - decision_.logPosterior(expected) >= std::log(p_.unexpected_step_ratio);
 }
 
 FollowerOutput Follower::update(const FollowerInput& in, double dt) {

@@ -52,6 +52,11 @@ struct FollowerParams {
   double capture_gain = 0.0;  ///< off by default: in 30-s trials it made falls more frequent
   double capture_limit_m = 0.10;
   double prior_exposure_steps = 0;   ///< steps danced before this trial (familiarity)
+  /// A step the follower did not expect next starts only once its posterior is this many
+  /// times the expected step's, or unexpected_wait_s after the first percept: conflicting
+  /// evidence slows a choice (a misheard count waits for the leader's foot). 1 never waits.
+  double unexpected_step_ratio = 10;
+  double unexpected_wait_s = 0.4;
   double pelvis_offset_tau_s = 0.1;  ///< low-pass of the measured pelvis-COM offset
   int ik_iterations = 3;
 };
@@ -105,6 +110,7 @@ class Follower {
 
  private:
   void decide(const FollowerInput& in, FollowerOutput& out);
+  bool evidenceSuffices(double t) const;
   FootPose stepTarget(int h) const;
 
   FollowerParams p_;
@@ -122,6 +128,7 @@ class Follower {
   bool have_com_prev_ = false;
   // Step cycle: percepts stimulated after window_start_ count for the next step.
   double window_start_ = -1e9;
+  double go_since_ = 0;  ///< when the first percept of this step arrived
   bool go_ = false, stepping_ = false, committed_ = false;
   std::string go_channel_;
   BalanceController::Output last_balance_;

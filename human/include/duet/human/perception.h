@@ -145,6 +145,7 @@ class Decision {
   /// The best among the steps of the pattern that move `foot` (0 left, 1 right).
   int bestForFoot(const std::vector<PatternStep>& pattern, int foot) const;
   double confidence() const;   ///< posterior of best()
+  double logPosterior(int h) const { return log_post_[std::size_t(h)]; }  ///< unnormalised
   int numPercepts() const { return n_; }
   /// The follower's familiarity after `steps` steps of exposure.
   static double familiarity(const PerceptionParams& p, double steps);
