@@ -147,15 +147,16 @@ TEST(Metrics, NoSignalHasNoCueAndNoLegibility) {
 TEST(Metrics, ConfidenceGrowsWithSalience) {
   // The proxy's monotonicity on a synthetic channel: a larger displacement is more legible, a
   // larger threshold less, speech describing the step is certain.
+  Perception who;
+  const double threshold = who.hand_displacement_threshold_m;
   TrialMetrics m;
-  m.haptic_displacement = {true, 0.005, 1.0, 0.5};
-  const double small = calcConfidenceProxy(m, Perception{});
-  m.haptic_displacement.magnitude = 0.02;
-  const double large = calcConfidenceProxy(m, Perception{});
+  m.haptic_displacement = {true, 0.5 * threshold, 1.0, 0.5};
+  const double small = calcConfidenceProxy(m, who);
+  m.haptic_displacement.magnitude = 2 * threshold;
+  const double large = calcConfidenceProxy(m, who);
   EXPECT_LT(small, large);
   // At the threshold the Weibull gives 1/2, times the timing factor 0.5 / 0.621.
-  m.haptic_displacement.magnitude = 0.01;
-  Perception who;
+  m.haptic_displacement.magnitude = threshold;
   EXPECT_NEAR(calcConfidenceProxy(m, who), 0.5 * 0.5 / who.choiceReactionS(), 1e-12);
   TrialMetrics audio;
   audio.audio = {true, 1, 1, 1.0};

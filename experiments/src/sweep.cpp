@@ -260,7 +260,19 @@ nlohmann::json sweepDefinition(const SweepSpec& spec, const std::vector<SweepPoi
   return {{"signals", points.front().params.leading->signals.name()}, {"grid", grid}, {"base_config", base}};
 }
 
-/// Leftovers of killed runs: temporary point folders that never got their final name. A live
+/// Whether pid names a running process. A killed point's child can stay a zombie (dead, not yet
+/// reaped: an init that does not reap in a container) and kill(pid, 0) still succeeds on it.
+bool isRunning(pid_t pid) {
+  if (kill(pid, 0) != 0) return false;
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return true;  // no /proc: trust kill()
+  const auto paren = line.rfind(')');  // "pid (comm) state ...": comm may hold spaces
+  const char state = paren != std::string::npos && paren + 2 < line.size() ? line[paren + 2] : '?';
+  return state != 'Z' && state != 'X';
+}
+
+/// Leftovers of killed runs: temporary point folders that never got their final name. A running
 /// process's (another shard writing into the same folder) is left alone.
 void removeStaleTemporaries(const fs::path& dir) {
   std::error_code ec;
@@ -269,7 +281,7 @@ void removeStaleTemporaries(const fs::path& dir) {
     const auto dot = name.rfind('.');
     if (name.rfind(".point_", 0) != 0 || dot == std::string::npos) continue;
     const long pid = std::atol(name.c_str() + dot + 1);
-    if (pid > 0 && kill(pid_t(pid), 0) == 0) continue;
+    if (pid > 0 && isRunning(pid_t(pid))) continue;
     fs::remove_all(e.path(), ec);
   }
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "duet/experiments/walk.h"
+#include "duet/human/perception.h"
 
 namespace duet::experiments {
 
@@ -51,9 +52,10 @@ void recordFrames(WalkParams& p, RobotFrames& out);
 /// The follower's perception constants for the legibility proxy (docs/metrics.md, sources
 /// there). A virtual participant scales the thresholds by its own factors.
 struct Perception {
-  double hand_displacement_threshold_m = 0.01;  ///< haptic: hand displaced by the cue
-  double force_weber_fraction = 0.07;           ///< haptic: force change over the resting force
-  double torso_yaw_threshold_rad = 0.03;        ///< visual: torso turn
+  // The follower model's population medians (human/perception.h is their one place).
+  double hand_displacement_threshold_m = human::PerceptionParams{}.displacement.threshold;  ///< m
+  double force_weber_fraction = human::PerceptionParams{}.force_weber_fraction;  ///< of the resting force
+  double torso_yaw_threshold_rad = human::PerceptionParams{}.torso.threshold;     ///< rad
   double psychometric_slope = 3.0;              ///< Weibull beta
   double simple_reaction_s = 0.2;               ///< Hick-Hyman intercept
   double reaction_s_per_bit = 0.15;             ///< Hick-Hyman slope
