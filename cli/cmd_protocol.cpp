@@ -1,6 +1,7 @@
 // duet protocol: the study's 13 trials for a population of virtual participants (protocol.h).
 #include <iostream>
 
+#include "progress.h"
 #include "command.h"
 #include "duet/experiments/protocol.h"
 #include "duet/input_error.h"
@@ -39,11 +40,15 @@ void addProtocolCommand(CLI::App& app, CommandList& commands) {
     spec.jobs = o->jobs;
     spec.out = o->out;
     auto model = robot::RobotModel::load(o->urdf, robot::parseMassModel(o->mass_model));
-    const auto res = experiments::runProtocol(model, spec, [](int done, int total, int running) {
-      std::cerr << "\rprotocol: " << done << "/" << total << " trials simulated, " << running << " running   "
-                << std::flush;
+    ProgressLine progress("protocol:");
+    int n_total = 0;
+    const auto res = experiments::runProtocol(model, spec, [&](int done, int total, int running) {
+      n_total = total;
+      progress.update(total > 0 ? double(done) / total : 1.0,
+                      std::to_string(done) + "/" + std::to_string(total) + " trials simulated, " +
+                          std::to_string(running) + " running");
     });
-    std::cerr << "\n";
+    progress.finish(std::to_string(n_total) + "/" + std::to_string(n_total) + " trials simulated");
     std::cout << "protocol: " << res.participants.size() << " participants x 13 trials, " << res.runs
               << " distinct trials simulated; " << spec.out << "/{trials,signals,participants}.csv\n";
     for (const auto& s : res.signals)

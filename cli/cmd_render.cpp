@@ -15,6 +15,7 @@
 
 #include <unistd.h>
 
+#include "progress.h"
 #include "command.h"
 #include "duet/experiments/config.h"
 #include "duet/experiments/walk.h"
@@ -307,10 +308,9 @@ RenderStats renderTrial(const RenderCliOptions& o, bool quiet) {
     extras.push_back(x);
   };
   const auto sim_start = std::chrono::steady_clock::now();
-  const auto r = experiments::runWalk(model, p, [quiet](double f) {
-    if (!quiet) std::cerr << "\rtrial " << int(100 * f) << "%" << std::flush;
-  });
-  if (!quiet) std::cerr << "\rtrial 100%\n";
+  ProgressLine trial_progress("trial", !quiet);
+  const auto r = experiments::runWalk(model, p, [&](double f) { trial_progress.update(f); });
+  trial_progress.finish();
   const double sim_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - sim_start).count();
   p.on_frame = nullptr;
   experiments::writeWalkOutputs(r, p, o.out);
@@ -324,6 +324,7 @@ RenderStats renderTrial(const RenderCliOptions& o, bool quiet) {
     video.audio_wav = makeSpeechTrack(findSpeech(p, r), p.leading->speech.words_per_minute, video_s, dir);
   if (o.png_every > 0) fs::create_directories(dir / "frames");
   const auto render_start = std::chrono::steady_clock::now();
+  ProgressLine render_progress("render", !quiet);
   {
     render::VideoWriter writer((dir / "video.mp4").string(), video);
     for (std::size_t i = 0; i < rec.frames.size(); ++i) {
@@ -336,11 +337,11 @@ RenderStats renderTrial(const RenderCliOptions& o, bool quiet) {
         name << "frame_" << std::setw(5) << std::setfill('0') << i << ".png";
         render::writePng((dir / "frames" / name.str()).string(), o.width, o.height, rgb);
       }
-      if (!quiet && i % 30 == 0) std::cerr << "\rrender " << int(100.0 * double(i) / double(rec.frames.size())) << "%" << std::flush;
+      if (i % 30 == 0) render_progress.update(double(i) / double(rec.frames.size()));
     }
     writer.finish();
   }
-  if (!quiet) std::cerr << "\rrender 100%\n";
+  render_progress.finish();
   if (!video.audio_wav.empty()) std::remove(video.audio_wav.c_str());
   const double render_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - render_start).count();
   const double fps = double(rec.frames.size()) / render_wall;

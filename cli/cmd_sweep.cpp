@@ -1,6 +1,7 @@
 // duet sweep: a grid over configuration keys, parallel, resumable, shardable (experiments/sweep.h).
 #include <iostream>
 
+#include "progress.h"
 #include "command.h"
 #include "duet/experiments/sweep.h"
 #include "duet/input_error.h"
@@ -35,10 +36,15 @@ void addSweepCommand(CLI::App& app, CommandList& commands) {
     spec.shard = experiments::parseShard(o->shard);
     spec.out = o->out;
     auto model = robot::RobotModel::load(o->urdf, robot::parseMassModel(o->mass_model));
-    const auto rep = experiments::runSweep(model, spec, [](int done, int total, int running) {
-      std::cerr << "\rsweep: " << done << "/" << total << " to run done, " << running << " running   " << std::flush;
+    ProgressLine progress("sweep:");
+    int n_total = 0;
+    const auto rep = experiments::runSweep(model, spec, [&](int done, int total, int running) {
+      n_total = total;
+      progress.update(total > 0 ? double(done) / total : 1.0,
+                      std::to_string(done) + "/" + std::to_string(total) + " to run done, " +
+                          std::to_string(running) + " running");
     });
-    std::cerr << "\n";
+    progress.finish(std::to_string(n_total) + "/" + std::to_string(n_total) + " to run done");
     std::cout << "sweep: " << rep.total << " points, " << rep.in_shard << " in shard " << spec.shard.index << "/"
               << spec.shard.count << ", " << rep.skipped << " already done, " << rep.ran << " run, " << rep.failed
               << " failed; " << rep.finished << "/" << rep.total << " finished in " << spec.out << "/sweep.csv\n";

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "command.h"
+#include "progress.h"
 #include "duet/experiments/bench.h"
 #include "duet/experiments/config.h"
 #include "duet/experiments/metrics.h"
@@ -78,10 +79,9 @@ int runStand(const ModelOptions& o, double duration) {
   if (!(duration > 0)) throw duet::InputError("--duration: " + std::to_string(duration) + " must be > 0");
   duet::experiments::StandingParams p;
   p.duration_s = duration;
-  const auto r = duet::experiments::runStanding(loadModel(o), p, [](double f) {
-    std::cerr << "\rstanding " << int(100 * f) << "%" << std::flush;
-  });
-  std::cerr << "\rstanding 100%\n";
+  duet::cli::ProgressLine progress("standing");
+  const auto r = duet::experiments::runStanding(loadModel(o), p, [&](double f) { progress.update(f); });
+  progress.finish();
   std::cout << standingJson(r).dump(2) << "\n";
   return 0;
 }
@@ -223,10 +223,9 @@ int runWalk(const ModelOptions& o, const WalkOptions& w) {
   }
   p.torso_yaw_amplitude_rad = w.torso_yaw_amplitude;
   p.elbow_amplitude_rad = w.elbow_amplitude;
-  const auto r = duet::experiments::runWalk(loadModel(o), p, [](double f) {
-    std::cerr << "\rwalking " << int(100 * f) << "%" << std::flush;
-  });
-  std::cerr << "\rwalking 100%\n";
+  duet::cli::ProgressLine progress("walking");
+  const auto r = duet::experiments::runWalk(loadModel(o), p, [&](double f) { progress.update(f); });
+  progress.finish();
   duet::experiments::writeWalkOutputs(r, p, w.out);
   std::cout << "steps " << r.robot_steps << (r.fell ? ", FELL at " + std::to_string(*r.fall_time_s) + " s" : "")
             << ", max landing error " << r.max_landing_error_m * 1e3 << " mm / "
@@ -295,10 +294,9 @@ int runTrial(const ModelOptions& o, const TrialOptions& t) {
   p.leading->validate();
   duet::experiments::RobotFrames frames;
   duet::experiments::recordFrames(p, frames);
-  auto r = duet::experiments::runWalk(loadModel(o), p, [](double f) {
-    std::cerr << "\rtrial " << int(100 * f) << "%" << std::flush;
-  });
-  std::cerr << "\rtrial 100%\n";
+  duet::cli::ProgressLine progress("trial");
+  auto r = duet::experiments::runWalk(loadModel(o), p, [&](double f) { progress.update(f); });
+  progress.finish();
   p.on_sample = nullptr;
   const duet::experiments::TrialMetrics m = duet::experiments::computeMetrics(r, p, frames);
   r.comfort_proxy = m.comfort_proxy;

@@ -1,0 +1,41 @@
+#include "progress.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+
+namespace duet::cli {
+
+ProgressLine::ProgressLine(std::string label, bool enabled)
+    : label_(std::move(label)), enabled_(enabled), tty_(isatty(STDERR_FILENO) == 1) {}
+
+void ProgressLine::update(double fraction, const std::string& detail) {
+  if (!enabled_) return;
+  fraction = std::clamp(fraction, 0.0, 1.0);
+  const int tenth = int(std::floor(10 * fraction));
+  if (!tty_ && tenth <= last_tenth_) return;
+  last_tenth_ = tenth;
+  print(fraction, detail, false);
+}
+
+void ProgressLine::finish(const std::string& detail) {
+  if (enabled_ && (tty_ || last_tenth_ < 10)) print(1.0, detail, true);
+}
+
+void ProgressLine::print(double fraction, const std::string& detail, bool last) {
+  std::string line = label_ + " " + std::to_string(int(100 * fraction)) + "%";
+  if (!detail.empty()) line += ", " + detail;
+  if (tty_) {
+    // Pad over a longer previous line; a terminal line ends only at the finish.
+    const std::size_t width = line.size();
+    line.append(last_width_ > width ? last_width_ - width : 0, ' ');
+    last_width_ = width;
+    std::cerr << '\r' << line << (last ? "\n" : "") << std::flush;
+  } else {
+    std::cerr << line << '\n' << std::flush;
+  }
+}
+
+}  // namespace duet::cli

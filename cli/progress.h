@@ -1,0 +1,27 @@
+#pragma once
+// One progress line on stderr for long runs. On a terminal it is rewritten in place; elsewhere (a
+// log file, CI) it prints a new line only each time the done fraction passes another tenth, so
+// logs stay readable instead of holding thousands of carriage returns.
+
+#include <string>
+
+namespace duet::cli {
+
+class ProgressLine {
+ public:
+  /// `label` starts every line ("walking", "sweep: ..."); nothing is printed when !enabled.
+  explicit ProgressLine(std::string label, bool enabled = true);
+  /// fraction in [0, 1]; `detail` follows the percentage (e.g. "3 running").
+  void update(double fraction, const std::string& detail = "");
+  /// The 100 % line, ended with a newline (off a terminal, unless update() printed 100 %).
+  void finish(const std::string& detail = "");
+
+ private:
+  void print(double fraction, const std::string& detail, bool last);
+  std::string label_;
+  bool enabled_, tty_;
+  int last_tenth_ = -1;
+  std::size_t last_width_ = 0;
+};
+
+}  // namespace duet::cli
