@@ -69,6 +69,7 @@ TEST(FollowerBalance, AStepLiftsAndLandsOnTheTarget) {
 
 TEST(FollowerPerception, DetectsAForceChangeAboveThresholdAfterItsDelay) {
   human::PerceptionParams p;
+  p.force.enabled = true;  // off by default (docs/follower.md)
   p.force.delay_sd_s = 0;
   p.attend_after_s = 0;
   human::Perception per(p, coupling::followerBoxStep(), 7);
@@ -87,6 +88,43 @@ TEST(FollowerPerception, DetectsAForceChangeAboveThresholdAfterItsDelay) {
   // A push towards +x on the follower's right hand: box step 1 (right foot, +x) is the likeliest.
   const auto& l = percepts[0].likelihood;
   EXPECT_EQ(std::max_element(l.begin(), l.end()) - l.begin(), 0);
+}
+
+// The hand-spacing channel: one hand pushed 20 mm towards the other (as HW's cue for a side
+// step pushes it) is felt after the hold and the delay, and favours the side steps whose cue
+// pushes the hands together (box steps 3 and 6); both hands moving together (the partners'
+// sway) is not felt.
+TEST(FollowerPerception, FeelsAHandPushedTowardsTheOther) {
+  human::PerceptionParams p;
+  p.displacement.delay_sd_s = 0;
+  p.attend_after_s = 0;
+  auto run = [&](bool together) {
+    human::Perception per(p, coupling::followerBoxStep(), 5);
+    human::WorldCues w;
+    w.follower_left = Eigen::Vector2d(0, -1);  // the follower faces -x
+    for (int k = 0; k <= 1500; ++k) {
+      w.t = k * 1e-3;
+      const double s = w.t >= 0.5 ? 0.02 : 0.0;
+      w.hand_offset[0] = Eigen::Vector2d(0.35, -0.23 + (together ? 0 : s));  // left hand, W
+      w.hand_offset[1] = Eigen::Vector2d(0.35, 0.23 + (together ? -s : s));   // right hand
+      per.observe(w);
+    }
+    return per.takePercepts(10);
+  };
+  const auto sway = run(false);
+  EXPECT_TRUE(sway.empty());
+  const auto cue = run(true);
+  ASSERT_EQ(cue.size(), 1u);
+  EXPECT_EQ(cue[0].channel, "displacement");
+  EXPECT_NEAR(cue[0].t_stimulus, 0.5 + p.haptic_hold_s, 1.5e-3);
+  EXPECT_NEAR(cue[0].t - cue[0].t_stimulus, p.displacement.delay_s, 1e-12);
+  const auto& l = cue[0].likelihood;
+  EXPECT_EQ(l[2], 1.0);  // box step 3: side, the robot's left hand pushed to its right
+  EXPECT_EQ(l[5], 1.0);  // box step 6
+  EXPECT_EQ(l[1], p.spacing_likelihood);  // the diagonals pull the hands apart
+  EXPECT_EQ(l[4], p.spacing_likelihood);
+  EXPECT_EQ(l[0], p.spacing_neutral_likelihood);  // forward / back: along the arms
+  EXPECT_EQ(l[3], p.spacing_neutral_likelihood);
 }
 
 TEST(FollowerPerception, ADisabledChannelSeesNothingAndSeedsRepeat) {

@@ -226,7 +226,8 @@ TEST(Partner, ACountAgainstThePatternWaitsForTheRobotsFoot) {
       {"human.displacement_threshold_m", "0.00486863151"}, {"human.force_weber_fraction", "0.0601927555"},
       {"human.height_m", "1.7461927"}, {"human.mass_kg", "88.9912536"},
       {"human.prior_exposure_steps", "360"}, {"human.reaction_time_scale", "1.11956023"},
-      {"human.sex", "male"}, {"human.torso_threshold_rad", "0.0399133262"}, {"trial.seed", "1002137"}};
+      {"human.sex", "male"}, {"human.torso_threshold_rad", "0.0399133262"}, {"trial.seed", "1002137"},
+      {"human.haptic", "off"}};  // as in the protocol run it replays
   const auto r = runTrial("TR+SC", participant);
   ASSERT_TRUE(r.follower.present);
   EXPECT_FALSE(r.follower.fell);
@@ -237,6 +238,32 @@ TEST(Partner, ACountAgainstThePatternWaitsForTheRobotsFoot) {
   hasty.push_back({"human.unexpected_step_ratio", "1"});  // the first percept decides
   const auto h = runTrial("TR+SC", hasty);
   EXPECT_TRUE(h.follower.fell || h.follower.wrong_steps > 0);
+}
+
+}  // namespace
+
+namespace {
+
+// Issue 5's HW criterion: the follower feels the hand cue (the hands' spacing changing) and steps
+// sooner than with sight alone; with its haptic channel off (the ablation) HW is no faster than
+// NS. Measured in these 30-s trials: HW 0.293 s, NS 0.367 s, HW without touch 0.354 s (the
+// remaining 10 ms is the robot's schedule: HW's 0.5-s cue before each lift-off).
+TEST(Partner, AHandCueShortensTheLagAndTheAblationRemovesIt) {
+  const auto hw = runTrial("HW", {});
+  const auto ns = runTrial("NS", {});
+  const auto numb = runTrial("HW", {{"human.haptic", "off"}});
+  for (const auto* r : {&hw, &ns, &numb}) {
+    ASSERT_TRUE(r->follower.present);
+    EXPECT_FALSE(r->follower.fell);
+    EXPECT_EQ(r->follower.wrong_steps, 0);
+  }
+  std::cout << "mean lag HW " << hw.follower.mean_lag_s << " s, NS " << ns.follower.mean_lag_s
+            << " s, HW without touch " << numb.follower.mean_lag_s << " s\n";
+  // Half the measured differences (0.07 s, 0.06 s) as margins; 0.03 s is a quarter of the
+  // touch-to-vision reaction-time difference, the most the schedule could explain.
+  EXPECT_LT(hw.follower.mean_lag_s, ns.follower.mean_lag_s - 0.035);
+  EXPECT_GT(numb.follower.mean_lag_s, hw.follower.mean_lag_s + 0.03);
+  EXPECT_NEAR(numb.follower.mean_lag_s, ns.follower.mean_lag_s, 0.03);
 }
 
 }  // namespace

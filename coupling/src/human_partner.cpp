@@ -125,7 +125,8 @@ void applyVariation(PartnerParams& p) {
   human::PerceptionParams& pp = p.follower.perception;
   for (human::ChannelParams* c : {&pp.force, &pp.displacement, &pp.torso, &pp.sway, &pp.feet, &pp.audio})
     c->delay_s *= p.reaction_time_scale;
-  pp.force.enabled = pp.displacement.enabled = p.haptic;
+  pp.force.enabled = pp.force.enabled && p.haptic;
+  pp.displacement.enabled = pp.displacement.enabled && p.haptic;
   if (p.dance_experience > 0) pp.familiarity0 = (p.dance_experience - 1) / 4.0;
   pp.torso.enabled = pp.sway.enabled = pp.feet.enabled = p.visual;
   pp.audio.enabled = p.audio;
@@ -390,6 +391,8 @@ human::WorldCues HumanPartner::senseRobot(const SimTK::State& s) const {
     const Vec3 off = R_WT0 * (~X_GT * palm);
     w.hand_offset[std::size_t(side)] = {off[0], off[1]};
   }
+  const Vec3 left = R_WT0 * Vec3(0, 1, 0);
+  w.follower_left = {left[0], left[1]};
   return w;
 }
 

@@ -46,7 +46,7 @@ void Perception::push(Percept p) {
 void Perception::observe(const WorldCues& w) {
   if (first_) {
     force_base_ = w.hand_force;
-    offset_base_ = w.hand_offset;
+    spacing_base_ = (w.hand_offset[0] - w.hand_offset[1]).dot(w.follower_left);
     yaw_base_ = w.robot_torso_yaw;
     feet_rest_ = feet_last_ = w.robot_feet;
     t_last_ = w.t;
@@ -56,8 +56,8 @@ void Perception::observe(const WorldCues& w) {
   t_last_ = w.t;
   const double a = std::clamp(dt / p_.baseline_tau_s, 0.0, 1.0);
 
-  // Haptic: a hand signal moves one hand against the other; both hands moving together is the
-  // partner's body swaying (read as a weight shift, like the visual sway). Changes are taken
+  // Haptic force: a hand signal moves one hand against the other; both hands moving together is
+  // the partner's body swaying (read as a weight shift, like the visual sway). Changes are taken
   // against a slow baseline.
   // A change must last haptic_hold_s: the thumps of landing feet pass, a hand signal stays.
   auto haptic = [&](const ChannelParams& c, const std::array<Eigen::Vector2d, 2>& x,
@@ -81,7 +81,7 @@ void Perception::observe(const WorldCues& w) {
     for (int i = 0; i < 2; ++i) base[i] += a * (x[i] - base[i]);
   };
   haptic(p_.force, w.hand_force, force_base_, armed_force_, "force", p_.force_weber_fraction, force_above_since_);
-  haptic(p_.displacement, w.hand_offset, offset_base_, armed_offset_, "displacement", 0, offset_above_since_);
+  observeSpacing(w, a);
 
   // Visual: a change of the robot's torso yaw. Its direction is the evidence: the pattern
   // turns the torso from the previous step's yaw to this step's, so a step whose yaw differs
@@ -135,6 +135,40 @@ void Perception::observe(const WorldCues& w) {
   }
 }
 
+std::vector<double> Perception::spacingLikelihood(int sign, const Eigen::Vector2d& left) const {
+  // Step h's cue moves the follower hand on the robot's cueing hand (the robot's left hand
+  // carries the follower's right) along the step: the spacing p_left - p_right changes by
+  // +u for the follower's left hand, -u for its right.
+  std::vector<double> l;
+  for (const PatternStep& s : pattern_) {
+    const double along = (s.robot_foot == 0 ? -1.0 : 1.0) * s.displacement.normalized().dot(left);
+    if (std::abs(along) < 0.3) l.push_back(p_.spacing_neutral_likelihood);  // along the arms
+    else l.push_back((along > 0) == (sign > 0) ? 1.0 : p_.spacing_likelihood);
+  }
+  return l;
+}
+
+void Perception::observeSpacing(const WorldCues& w, double a) {
+  // Haptic displacement: a hand signal pushes one hand towards the other or pulls it away, which
+  // changes the hands' lateral spacing; the partners' sway and the follower's own steps move both
+  // hands together and leave it (measured in the dance without a cue: under 5 mm in 0.5 s, and
+  // 8 mm under TR's torso turn; under HW at 1.5 N 17-30 mm for the side and diagonal steps).
+  const ChannelParams& c = p_.displacement;
+  const double spacing = (w.hand_offset[0] - w.hand_offset[1]).dot(w.follower_left);
+  const double d = spacing - spacing_base_;
+  const double m = std::abs(d);
+  if (m <= c.threshold) spacing_above_since_ = w.t;
+  if (c.enabled && armed_spacing_ && m > c.threshold && w.t - spacing_above_since_ >= p_.haptic_hold_s &&
+      !self_motion_) {
+    armed_spacing_ = false;
+    const int seen = d + draw(0.25 * c.threshold) > 0 ? 1 : -1;
+    push({w.t + delay(c), w.t, "displacement", spacingLikelihood(seen, w.follower_left), m / c.threshold});
+  } else if (m < 0.5 * c.threshold) {
+    armed_spacing_ = true;
+  }
+  spacing_base_ += a * (spacing - spacing_base_);
+}
+
 void Perception::hear(const SpeechCue& s) {
   if (!p_.audio.enabled) return;
   const int n = int(pattern_.size());
@@ -158,6 +192,11 @@ void Perception::hear(const SpeechCue& s) {
   }
   const double t_end = s.t_start + s.duration_s;
   push({t_end + delay(p_.audio), t_end, "audio", l, 1.0});
+}
+
+double Perception::findLastRobotLanding(double t) const {
+  const auto it = std::upper_bound(landings_.begin(), landings_.end(), t);
+  return it == landings_.begin() ? -std::numeric_limits<double>::infinity() : *(it - 1);
 }
 
 int Perception::countRobotLandings(double t) const {

@@ -57,6 +57,10 @@ struct FollowerParams {
   /// evidence slows a choice (a misheard count waits for the leader's foot). 1 never waits.
   double unexpected_step_ratio = 10;
   double unexpected_wait_s = 0.4;
+  /// A hand cue starts a step only this soon after the leader's last landing seen: the follower
+  /// knows the tempo (one step per second, method.md §2), so a hand moved in the final hold,
+  /// a beat after the last step, is no lead. s
+  double haptic_go_window_s = 1.0;
   double pelvis_offset_tau_s = 0.1;  ///< low-pass of the measured pelvis-COM offset
   int ik_iterations = 3;
 };
@@ -95,7 +99,10 @@ class Follower {
            const Eigen::VectorXd& q_rest, std::array<FootPose, 2> feet, const Eigen::Vector3d& com,
            const Eigen::Isometry3d& X_W_pelvis);
 
-  void hear(const SpeechCue& s) { perception_.hear(s); }
+  void hear(const SpeechCue& s) {
+    perception_.hear(s);
+    heard_speech_ = true;
+  }
   /// One control tick of length dt.
   FollowerOutput update(const FollowerInput& in, double dt);
 
@@ -130,6 +137,7 @@ class Follower {
   double window_start_ = -1e9;
   double go_since_ = 0;  ///< when the first percept of this step arrived
   bool go_ = false, stepping_ = false, committed_ = false;
+  bool heard_speech_ = false;  ///< the robot speaks before its steps in this trial
   std::string go_channel_;
   BalanceController::Output last_balance_;
   int step_foot_ = -1, expected_ = 0, steps_ = 0;

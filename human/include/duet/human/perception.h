@@ -31,8 +31,11 @@ struct WorldCues {
   double t = 0;
   /// Force the robot exerts on each follower hand (0 left, 1 right), horizontal, W, N.
   std::array<Eigen::Vector2d, 2> hand_force{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
-  /// Each hand's position relative to the follower's pelvis, horizontal, W axes, m.
+  /// Each hand's position relative to the follower's trunk, horizontal, in fixed W axes, m.
   std::array<Eigen::Vector2d, 2> hand_offset{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  /// The follower trunk's left, unit, in hand_offset's axes: the hands' lateral spacing is
+  /// (hand_offset[0] - hand_offset[1]) . follower_left.
+  Eigen::Vector2d follower_left = Eigen::Vector2d::UnitY();
   double robot_torso_yaw = 0;                     ///< rad, torso relative to the robot base
   Eigen::Vector2d robot_base_offset = Eigen::Vector2d::Zero();  ///< base minus feet midpoint, W, m
   std::array<Eigen::Vector2d, 2> robot_feet{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};  ///< W, m
@@ -54,9 +57,10 @@ struct ChannelParams {
 };
 
 struct PerceptionParams {
-  ChannelParams force{true, 0.14, 0.02, 0.5, 0.26};         ///< N (change of hand force)
+  /// N (change of hand force). Off: the dance's own hand forces match the cues' (docs/follower.md).
+  ChannelParams force{false, 0.14, 0.02, 0.5, 0.26};
   double force_weber_fraction = 0.1;                        ///< threshold >= this x baseline
-  ChannelParams displacement{true, 0.14, 0.02, 0.005, 0.26};///< m (change of hand offset)
+  ChannelParams displacement{true, 0.14, 0.02, 0.01, 0};    ///< m (change of the hands' spacing)
   ChannelParams torso{true, 0.19, 0.02, 0.035, 0};          ///< rad (robot torso yaw)
   ChannelParams sway{true, 0.19, 0.02, 0.02, 0};            ///< m (robot base over its feet)
   ChannelParams feet{true, 0.19, 0.02, 0.02, 0.17};         ///< m (robot swing-foot travel)
@@ -68,6 +72,9 @@ struct PerceptionParams {
   double attend_after_s = 1.0;
   double speech_error_rate = 0.02;///< a heard step number or phrase taken for another
   double side_likelihood = 0.3;   ///< likelihood of a step on the other side than felt
+  /// ... whose cue would move the hands' spacing the other way than felt; and of one whose cue
+  /// is along the arms (forward or back: no lateral push), which tells little.
+  double spacing_likelihood = 0.2, spacing_neutral_likelihood = 0.5;
   double torso_likelihood = 0.15; ///< ... whose TR sign disagrees with the one seen
   double sway_likelihood = 0.25;  ///< ... whose foot disagrees with the sway seen
   double feet_likelihood = 0.02;  ///< ... whose foot disagrees with the robot foot seen moving
@@ -106,12 +113,16 @@ class Perception {
   /// happens after the k-th landing belongs to the robot's step k + 1. Needs the feet channel.
   int countRobotLandings(double t) const;
   bool seesRobotLandings() const { return p_.feet.enabled; }
+  /// When the last robot step seen to end by t ended (-inf before the first).
+  double findLastRobotLanding(double t) const;
 
  private:
   double draw(double sd);
   double delay(const ChannelParams& c);
   Eigen::Vector2d noisyDirection(const Eigen::Vector2d& v, double sd);
   std::vector<double> directionLikelihood(const Eigen::Vector2d& u, double sd, int side, double side_l) const;
+  std::vector<double> spacingLikelihood(int sign, const Eigen::Vector2d& follower_left) const;
+  void observeSpacing(const WorldCues& w, double a);
   void push(Percept p);
 
   PerceptionParams p_;
@@ -121,14 +132,16 @@ class Perception {
   std::deque<Percept> pending_;
   // Each detector fires once when its signal crosses the threshold and re-arms when the
   // signal is back below half of it (edge-triggered, with hysteresis).
-  std::array<Eigen::Vector2d, 2> force_base_, offset_base_;
+  std::array<Eigen::Vector2d, 2> force_base_;
+  double spacing_base_ = 0, spacing_above_since_ = 0;  ///< the hands' spacing along follower_left, m
+  bool armed_spacing_ = true;
   double yaw_base_ = 0;
-  double force_above_since_ = 0, offset_above_since_ = 0;
+  double force_above_since_ = 0;
   bool first_ = true;
   double t_last_ = 0;
   double familiarity_ = 0;
   bool self_motion_ = false;
-  bool armed_force_ = true, armed_offset_ = true, armed_torso_ = true, armed_sway_ = true;
+  bool armed_force_ = true, armed_torso_ = true, armed_sway_ = true;
   std::array<bool, 2> armed_feet_{true, true};
   std::array<Eigen::Vector2d, 2> feet_rest_, feet_last_;
   std::vector<double> landings_;  ///< times robot feet came to rest after a departure
