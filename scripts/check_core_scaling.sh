@@ -1,7 +1,8 @@
 #!/bin/bash
-# How well this machine's cores run two floating-point jobs at once. On the 2-core CI machine the
-# pair runs at ~0.7x each (1.4x together), which caps what `duet sweep --jobs 2` can gain; a
-# latency-bound loop scales 2x. Prints both. Needs g++.
+# How well this machine's cores run two floating-point jobs at once, which caps what
+# `duet sweep --jobs 2` can gain. On the shared 2-core CI host it has given 1.4x for the
+# throughput-bound pair (2x for a latency-bound loop) on one day and 2.0x for both on another
+# (2026-12-13, when the sweep gained 1.9x). Prints both. Needs g++.
 set -euo pipefail
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT

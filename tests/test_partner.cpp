@@ -227,7 +227,7 @@ TEST(Partner, ACountAgainstThePatternWaitsForTheRobotsFoot) {
       {"human.height_m", "1.7461927"}, {"human.mass_kg", "88.9912536"},
       {"human.prior_exposure_steps", "360"}, {"human.reaction_time_scale", "1.11956023"},
       {"human.sex", "male"}, {"human.torso_threshold_rad", "0.0399133262"}, {"trial.seed", "1002137"},
-      {"human.haptic", "off"}};  // as in the protocol run it replays
+      {"human.haptic", "off"}};  // the default, as in the protocol run it replays
   const auto r = runTrial("TR+SC", participant);
   ASSERT_TRUE(r.follower.present);
   EXPECT_FALSE(r.follower.fell);
@@ -249,8 +249,8 @@ namespace {
 // NS. Measured in these 30-s trials: HW 0.293 s, NS 0.367 s, HW without touch 0.354 s (the
 // remaining 10 ms is the robot's schedule: HW's 0.5-s cue before each lift-off).
 TEST(Partner, AHandCueShortensTheLagAndTheAblationRemovesIt) {
-  const auto hw = runTrial("HW", {});
-  const auto ns = runTrial("NS", {});
+  const auto hw = runTrial("HW", {{"human.haptic", "on"}});
+  const auto ns = runTrial("NS", {{"human.haptic", "on"}});
   const auto numb = runTrial("HW", {{"human.haptic", "off"}});
   for (const auto* r : {&hw, &ns, &numb}) {
     ASSERT_TRUE(r->follower.present);

@@ -36,9 +36,10 @@ struct PartnerParams {
   // Per-participant variation and ablations, applied on top of `follower`.
   double arm_stiffness_scale = 1;    ///< scales every trunk and arm stiffness and damping
   double reaction_time_scale = 1;    ///< scales every channel's reaction delay
-  /// Sensory channels in use (off: the ablations). Haptic is the hands' spacing; the hand-force
-  /// channel also needs follower.perception.force.enabled (off by default, docs/follower.md).
-  bool haptic = true, visual = true, audio = true;
+  /// Sensory channels in use (off: the ablations). Haptic is the hands' spacing, off by default:
+  /// its timing is not converged at the 2 ms step (docs/follower.md); the hand-force channel also
+  /// needs follower.perception.force.enabled (off by default).
+  bool haptic = false, visual = true, audio = true;
   /// Dance experience 1..5 sets the familiarity with the pattern, (level - 1) / 4 (the
   /// protocol's pattern knowledge); 0 leaves follower.perception.familiarity0.
   int dance_experience = 0;
