@@ -41,14 +41,10 @@ void addProtocolCommand(CLI::App& app, CommandList& commands) {
     spec.out = o->out;
     auto model = robot::RobotModel::load(o->urdf, robot::parseMassModel(o->mass_model));
     ProgressLine progress("protocol:");
-    int n_total = 0;
     const auto res = experiments::runProtocol(model, spec, [&](int done, int total, int running) {
-      n_total = total;
-      progress.update(total > 0 ? double(done) / total : 1.0,
-                      std::to_string(done) + "/" + std::to_string(total) + " trials simulated, " +
-                          std::to_string(running) + " running");
+      progress.updateCount(done, total, running, "trials simulated");
     });
-    progress.finish(std::to_string(n_total) + "/" + std::to_string(n_total) + " trials simulated");
+    progress.finishCount("trials simulated");
     std::cout << "protocol: " << res.participants.size() << " participants x 13 trials, " << res.runs
               << " distinct trials simulated; " << spec.out << "/{trials,signals,participants}.csv\n";
     for (const auto& s : res.signals)

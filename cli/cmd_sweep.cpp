@@ -37,14 +37,10 @@ void addSweepCommand(CLI::App& app, CommandList& commands) {
     spec.out = o->out;
     auto model = robot::RobotModel::load(o->urdf, robot::parseMassModel(o->mass_model));
     ProgressLine progress("sweep:");
-    int n_total = 0;
     const auto rep = experiments::runSweep(model, spec, [&](int done, int total, int running) {
-      n_total = total;
-      progress.update(total > 0 ? double(done) / total : 1.0,
-                      std::to_string(done) + "/" + std::to_string(total) + " to run done, " +
-                          std::to_string(running) + " running");
+      progress.updateCount(done, total, running, "to run done");
     });
-    progress.finish(std::to_string(n_total) + "/" + std::to_string(n_total) + " to run done");
+    progress.finishCount("to run done");
     std::cout << "sweep: " << rep.total << " points, " << rep.in_shard << " in shard " << spec.shard.index << "/"
               << spec.shard.count << ", " << rep.skipped << " already done, " << rep.ran << " run, " << rep.failed
               << " failed; " << rep.finished << "/" << rep.total << " finished in " << spec.out << "/sweep.csv\n";

@@ -24,6 +24,16 @@ void ProgressLine::finish(const std::string& detail) {
   if (enabled_ && (tty_ || last_tenth_ < 10)) print(1.0, detail, true);
 }
 
+void ProgressLine::updateCount(int done, int total, int running, const std::string& what) {
+  total_ = total;
+  update(total > 0 ? double(done) / total : 1.0, std::to_string(done) + "/" + std::to_string(total) + " " + what +
+                                                     ", " + std::to_string(running) + " running");
+}
+
+void ProgressLine::finishCount(const std::string& what) {
+  finish(std::to_string(total_) + "/" + std::to_string(total_) + " " + what);
+}
+
 void ProgressLine::print(double fraction, const std::string& detail, bool last) {
   std::string line = label_ + " " + std::to_string(int(100 * fraction)) + "%";
   if (!detail.empty()) line += ", " + detail;

@@ -15,6 +15,9 @@ class ProgressLine {
   void update(double fraction, const std::string& detail = "");
   /// The 100 % line, ended with a newline (off a terminal, unless update() printed 100 %).
   void finish(const std::string& detail = "");
+  /// For job pools: "done/total <what>, running running"; finishCount() ends with the last total.
+  void updateCount(int done, int total, int running, const std::string& what);
+  void finishCount(const std::string& what);
 
  private:
   void print(double fraction, const std::string& detail, bool last);
@@ -22,6 +25,7 @@ class ProgressLine {
   bool enabled_, tty_;
   int last_tenth_ = -1;
   std::size_t last_width_ = 0;
+  int total_ = 0;
 };
 
 }  // namespace duet::cli

@@ -190,7 +190,6 @@ const std::vector<Key>& keys() {
       ranged("human.weight_shift_s", 0, 1, [](WalkParams& p) -> double& { return p.partner.follower.balance.weight_shift_s; }),
       ranged("human.unexpected_step_ratio", 1, 1e6, [](WalkParams& p) -> double& { return p.partner.follower.unexpected_step_ratio; }),
       ranged("human.unexpected_wait_s", 0, 2, [](WalkParams& p) -> double& { return p.partner.follower.unexpected_wait_s; }),
-      ranged("human.haptic_go_window_s", 0, 10, [](WalkParams& p) -> double& { return p.partner.follower.haptic_go_window_s; }),
       ranged("human.capture_gain", 0, 3, [](WalkParams& p) -> double& { return p.partner.follower.capture_gain; }),
       ranged("human.measured_blend_per_s", 0, 1000, [](WalkParams& p) -> double& { return p.partner.follower.balance.measured_blend_per_s; }),
       ranged("human.dcm_gain_per_s", 0.1, 50, [](WalkParams& p) -> double& { return p.partner.follower.balance.dcm_gain_per_s; }),

@@ -111,9 +111,7 @@ void Follower::decide(const FollowerInput& in, FollowerOutput& out) {
     // hand cue or spoken count to step with it. A hand cue starts the step unless the leader
     // has been speaking before its steps: then the speech and the step are still to come.
     const bool haptic = pc.channel == "displacement" || pc.channel == "force";
-    const bool in_beat = !perception_.seesRobotLandings() ||
-                         pc.t_stimulus - perception_.findLastRobotLanding(pc.t_stimulus) <= p_.haptic_go_window_s;
-    if (!go_ && pc.channel != "torso" && !(haptic && (heard_speech_ || !in_beat))) {
+    if (!go_ && pc.channel != "torso" && !(haptic && heard_speech_)) {
       go_ = true;
       go_since_ = t;
       go_channel_ = pc.channel;

@@ -194,11 +194,6 @@ void Perception::hear(const SpeechCue& s) {
   push({t_end + delay(p_.audio), t_end, "audio", l, 1.0});
 }
 
-double Perception::findLastRobotLanding(double t) const {
-  const auto it = std::upper_bound(landings_.begin(), landings_.end(), t);
-  return it == landings_.begin() ? -std::numeric_limits<double>::infinity() : *(it - 1);
-}
-
 int Perception::countRobotLandings(double t) const {
   return int(std::upper_bound(landings_.begin(), landings_.end(), t) - landings_.begin());
 }

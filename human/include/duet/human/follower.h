@@ -57,10 +57,6 @@ struct FollowerParams {
   /// evidence slows a choice (a misheard count waits for the leader's foot). 1 never waits.
   double unexpected_step_ratio = 10;
   double unexpected_wait_s = 0.4;
-  /// A hand cue starts a step only this soon after the leader's last landing seen: the follower
-  /// knows the tempo (one step per second, method.md §2), so a hand moved in the final hold,
-  /// a beat after the last step, is no lead. s
-  double haptic_go_window_s = 1.0;
   double pelvis_offset_tau_s = 0.1;  ///< low-pass of the measured pelvis-COM offset
   int ik_iterations = 3;
 };

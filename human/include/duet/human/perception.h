@@ -113,8 +113,6 @@ class Perception {
   /// happens after the k-th landing belongs to the robot's step k + 1. Needs the feet channel.
   int countRobotLandings(double t) const;
   bool seesRobotLandings() const { return p_.feet.enabled; }
-  /// When the last robot step seen to end by t ended (-inf before the first).
-  double findLastRobotLanding(double t) const;
 
  private:
   double draw(double sd);
