@@ -37,8 +37,8 @@ struct PartnerParams {
   double arm_stiffness_scale = 1;    ///< scales every trunk and arm stiffness and damping
   double reaction_time_scale = 1;    ///< scales every channel's reaction delay
   /// Sensory channels in use (off: the ablations). Haptic is the hands' spacing, off by default:
-  /// its timing is not converged at the 2 ms step (docs/follower.md); the hand-force channel also
-  /// needs follower.perception.force.enabled (off by default).
+  /// the follower's timing with it is not converged at the 2 ms step (10%, docs/follower.md);
+  /// the hand-force channel also needs follower.perception.force.enabled (off by default).
   bool haptic = false, visual = true, audio = true;
   /// Dance experience 1..5 sets the familiarity with the pattern, (level - 1) / 4 (the
   /// protocol's pattern knowledge); 0 leaves follower.perception.familiarity0.
