@@ -246,9 +246,12 @@ const SimTK::MultibodySystem& Robot::system() const {
 }
 
 bool Robot::isAloneInSystem(const SimTK::State& s) const {
-  int n = weld_base_ ? 0 : 6;
-  for (const Slot& slot : jointSlots(s)) n += slot.u >= 0;
-  return n == s.getNU() && matter_.getNumBodies() == int(bodies_.size()) + 1;  // + Ground
+  if (!alone_) {  // the topology is fixed: count once, not on every evaluation
+    int n = weld_base_ ? 0 : 6;
+    for (const Slot& slot : jointSlots(s)) n += slot.u >= 0;
+    alone_ = n == s.getNU() && matter_.getNumBodies() == int(bodies_.size()) + 1;  // + Ground
+  }
+  return *alone_;
 }
 
 void Robot::fillServoAccelerations(const SimTK::State& s, SimTK::Vector& udot) const {

@@ -158,13 +158,6 @@ Eigen::Vector2d WalkingController::calcMeasuredZmp(const Robot& robot, const Sim
   return total > 0 ? Eigen::Vector2d(sum / total) : Eigen::Vector2d::Constant(std::nan(""));
 }
 
-double WalkingController::landingHeight(int side, double t) const {
-  const LandingParams& lp = params_.landing;
-  const double line = lp.descent_speed_m_s * (t_land_[side] - t);
-  const PlannedStep& step = plan_.steps()[std::size_t(land_step_[side])];
-  return t < t_land_[side] ? std::max(plan_.swingPosition(step, t).z(), line) : line;
-}
-
 Eigen::Isometry3d WalkingController::footTarget(int side, double t) const {
   const Foot foot = side == 0 ? Foot::Left : Foot::Right;
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -180,11 +173,7 @@ Eigen::Isometry3d WalkingController::footTarget(int side, double t) const {
     p = Eigen::Vector3d(pose.p.x(), pose.p.y(), 0);
     X.linear() = rotZ(pose.yaw) * rotY(ankle_offset_[side].x()) * rotX(ankle_offset_[side].y());
   }
-  if (params_.landing.enabled) {
-    if (land_phase_[side] == LandPhase::Swing) p.z() = landingHeight(side, t);
-    if (land_phase_[side] == LandPhase::Landed) p.z() = 0;  // touched early: held there
-  }
-  X.translation() = p + foot_lead_[side] + Eigen::Vector3d(0, 0, dz - sink_ff_[side] + land_dz_[side]);
+  X.translation() = p + foot_lead_[side] + Eigen::Vector3d(0, 0, dz - sink_ff_[side]);
   return X;
 }
 
@@ -252,7 +241,7 @@ void WalkingController::updateForceDifference(const SimTK::State& state, const E
     if (!swinging) airborne_[side] = false;
     if (swinging && !down) airborne_[side] = landing_[side] = true;
     if (landing_[side] && fz[side] >= st.min_foot_force_N) landing_[side] = false;
-    if (landing_[side] && !params_.landing.enabled) tracking = side;
+    if (landing_[side]) tracking = side;
     // A foot that is down keeps a least load unless it is about to lift (its step's double
     // support, or a swing that has not left the ground yet).
     if (down && !(mover && !airborne_[side])) lo[side] = st.min_foot_force_N;
@@ -262,9 +251,9 @@ void WalkingController::updateForceDifference(const SimTK::State& state, const E
   const double total = std::max(fz[0], 0.0) + std::max(fz[1], 0.0);
   desired_fz_ = distributeFootForces(alpha, total, lo);
   if (tracking >= 0) {
-    // Without the landing control: from lift-off until it carries its least load, a foot's
-    // sole follows its planned height (0 after the swing): dz integrates the measured error,
-    // so the stance sag, tilt and servo lag do not make it touch down early and hard.
+    // From lift-off until it carries its least load, a foot's sole follows its planned height
+    // (0 after the swing): dz integrates the measured error, so the stance sag, tilt and servo
+    // lag do not make it touch down early and hard.
     const double z_plan = step && int(step->foot) == tracking && t >= step->t_liftoff
                               ? plan_.swingPosition(*step, t).z()
                               : 0.0;
@@ -278,49 +267,6 @@ void WalkingController::updateForceDifference(const SimTK::State& state, const E
                                         st.force_difference_damping_N_s_per_m,
                                         st.force_difference_time_constant_s, T,
                                         st.max_force_difference_offset_m);
-}
-
-void WalkingController::updateLanding(const SimTK::State& state, const std::array<double, 2>& fz,
-                                      double t, double T) {
-  const LandingParams& lp = params_.landing;
-  const PlannedStep* step = plan_.stepAt(t);
-  const double t_s = state.getTime();  // the measurement's time, a fraction of a tick after t
-  for (int side = 0; side < 2; ++side) {
-    const bool swinging = step && int(step->foot) == side && t >= step->t_liftoff;
-    const bool down = fz[side] >= lp.touch_force_N;
-    LandPhase& phase = land_phase_[side];
-    double& dz = land_dz_[side];
-    if (phase == LandPhase::Landed && !swinging) phase = LandPhase::Ground;
-    if (phase == LandPhase::Ground && swinging && !down) {  // lifted
-      phase = LandPhase::Swing;
-      land_step_[side] = step->index;
-      t_land_[side] = step->t_landing;
-    }
-    if (phase != LandPhase::Swing) {
-      dz -= T / lp.settle_time_constant_s * dz;
-      continue;
-    }
-    // The sole's lowest corner (flat foot: the box's bottom face) against the planned height.
-    const SimTK::Transform X_WS = robot_.findLinkTransformInGround(state, ReemcNames::sole[side]);
-    const double outward = side == 0 ? 1.0 : -1.0;
-    double z_low = SimTK::Infinity;
-    for (const double sx : {-1.0, 1.0})
-      for (const double sy : {-1.0, 1.0})
-        z_low = std::min(z_low, (X_WS * SimTK::Vec3(plan_.gait().zmp_forward_m + sx * lp.sole_half_length_m,
-                                                     outward * plan_.gait().zmp_outward_m + sy * lp.sole_half_width_m,
-                                                     0))[2]);
-    if (down) {
-      // Touch-down: hold the sole where it is, pressed by the touch force; the lead's vertical
-      // part is dropped (the ground now holds the foot).
-      const double preload = params_.sole_stiffness_N_per_m > 0 ? lp.touch_force_N / params_.sole_stiffness_N_per_m : 0;
-      dz += z_low - preload;
-      foot_lead_[side].z() = foot_acc_[side].z() = 0;
-      phase = swinging ? LandPhase::Landed : LandPhase::Ground;
-    } else {
-      dz -= T / lp.track_time_constant_s * (z_low - landingHeight(side, t_s));
-    }
-    dz = std::clamp(dz, -lp.max_offset_m, lp.max_offset_m);
-  }
 }
 
 void WalkingController::replan(const SimTK::State& s, const RobotSensors& sensors, double t) {
@@ -366,8 +312,6 @@ void WalkingController::replan(const SimTK::State& s, const RobotSensors& sensor
     if (st.force_difference_control) updateForceDifference(s, p_now, fz, t, T);
   }
 
-  if (params_.landing.enabled) updateLanding(s, fz, t, T);
-
   // Sole compliance feed-forward for the targets at t + T: each foot's share of the measured
   // weight from the plan's ZMP reference, over the sole stiffness.
   if (params_.sole_stiffness_N_per_m > 0) {
@@ -402,10 +346,6 @@ void WalkingController::replan(const SimTK::State& s, const RobotSensors& sensor
       Eigen::Vector3d acc = Eigen::Vector3d::Zero();
       if (step && int(step->foot) == side && t1 >= step->t_liftoff)
         acc = secondDifference([&](double t) { return plan_.swingPosition(*step, t); }, t1);
-      if (params_.landing.enabled)
-        acc.z() = land_phase_[side] != LandPhase::Swing
-                      ? 0.0  // on the ground, or held where it touched
-                      : secondDifference([&](double t) { return landingHeight(side, t); }, t1);
       for (int a = 0; a < 3; ++a)
         foot_lead_[side][a] = stepServoLead(foot_lead_[side][a], foot_acc_[side][a], acc[a], w, zeta, T);
       foot_acc_[side] = acc;
@@ -450,12 +390,8 @@ void WalkingController::update(const SimTK::State& s, const RobotSensors& sensor
     t_last_update_ = t_grid;
     t_next_update_ = t_grid + T;
   }
-  if (t_prev_tick_ >= 0) tick_ = t - t_prev_tick_;
-  t_prev_tick_ = t;
-  // Between updates, ramp from the previous target to the new one over one period, evaluated
-  // where the commands will act (one tick on).
-  const double t_act = t + (params_.compensate_command_delay ? tick_ : 0.0);
-  const double a = std::clamp((t_act - t_last_update_) / T, 0.0, 2.0);
+  // Between updates, ramp from the previous target to the new one over one period.
+  const double a = std::clamp((t - t_last_update_) / T, 0.0, 1.0);
   for (int i = 0; i < 12; ++i) {
     q_c[leg_index_[i]] = q_target_prev_[i] + a * (q_target_[i] - q_target_prev_[i]);
     qdot_c[leg_index_[i]] = (q_target_[i] - q_target_prev_[i]) / T;

@@ -132,7 +132,7 @@ class Follower {
   // Step cycle: percepts stimulated after window_start_ count for the next step.
   double window_start_ = -1e9;
   double go_since_ = 0;  ///< when the first percept of this step arrived
-  bool go_ = false, stepping_ = false, committed_ = false;
+  bool go_ = false, stepping_ = false;
   bool heard_speech_ = false;  ///< the robot speaks before its steps in this trial
   std::string go_channel_;
   BalanceController::Output last_balance_;

@@ -7,6 +7,7 @@
 #include <array>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -169,6 +170,7 @@ class Robot {
   void fillServoAccelerations(const SimTK::State& s, SimTK::Vector& udot) const;
   const std::vector<BodyMass>& bodyMasses(const SimTK::State& s) const;  ///< filled on first use
   mutable std::vector<SimTK::Vec3> origins_;              ///< calcAccelerations' work buffer
+  mutable std::optional<bool> alone_;                     ///< isAloneInSystem, found on first use
   ImuSensor imu_;
   std::array<ForceTorqueSensor, 2> ankle_, wrist_;
 };

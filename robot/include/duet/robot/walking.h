@@ -82,31 +82,6 @@ std::array<double, 2> distributeFootForces(double alpha, double total_N,
 double stepForceDifferenceControl(double dz, double df_desired, double df_measured, double D,
                                   double T, double dt, double limit);
 
-/// The swing foot's landing: a closed loop on its measured sole height through the swing and
-/// a velocity-limited descent after the planned landing until the sole carries touch_force_N,
-/// then the foot holds the height it touched at (see WalkingController::updateLanding).
-struct LandingParams {
-  /// Off by default: on the 30-s box step at the 2 ms step it gave 35 landing events for 30
-  /// steps, 72 N mean / 387 N max touch-down force (side steps touch early on a tilted sole
-  /// corner and the hold then presses it); at 0.2 ms 30 events and 9 / 29 N (measured).
-  bool enabled = false;
-  /// The measured height error (sole z - planned z) is integrated into the foot's height
-  /// offset with this time constant, lift-off to touch-down (hrpsys-base
-  /// eefm_pos_time_const_swing is 0.08 s; see docs/parameters.md).
-  double track_time_constant_s = 0.04;
-  /// Touch-down: the sole's vertical force reaches this (the stabilizer's contact threshold).
-  double touch_force_N = 20;
-  /// After the planned landing a foot not yet down descends at this speed.
-  double descent_speed_m_s = 0.001;
-  /// A grounded foot's offset decays with this time constant (hrpsys-base
-  /// eefm_pos_time_const_support 1.5 s).
-  double settle_time_constant_s = 1.5;
-  double max_offset_m = 0.01;  ///< |offset| clamp
-  /// The sole's contact box about its centre (GaitParams zmp_forward_m / zmp_outward_m from
-  /// the sole origin): 0.210 x 0.14 m (reemc.urdf). The height tracked is its lowest corner.
-  double sole_half_length_m = 0.105, sole_half_width_m = 0.07;
-};
-
 /// The lead that makes a prescribed servo (JointServo: qddot = w^2 (q_c - q) + 2 zeta w (qdot_c
 /// - qdot)) track x exactly when commanded q_c = x + lead, qdot_c = d/dt q_c: its inverse is
 /// 1 + (s^2 / w^2) / (1 + 2 zeta s / w), so lead is xddot / w^2 through a first-order low-pass
@@ -138,12 +113,6 @@ struct WalkingParams {
   double sole_stiffness_N_per_m = 0;
   /// Low-pass of the measured total sole force the feed-forward distributes (s).
   double weight_time_constant_s = 1.0;
-  /// The commands act from the next control tick (CoSimulation::advance): evaluate them one
-  /// tick ahead. Off by default: without the landing control it doubled the touch-down force
-  /// (34 against 16 N mean) and changed nothing else (measured); the landing control's height
-  /// tracking needs it.
-  bool compensate_command_delay = false;
-  LandingParams landing;
   StabilizerParams stabilizer;
 };
 
@@ -198,7 +167,6 @@ class WalkingController {
   void updateAnkleDamping(const RobotSensors& sensors, const std::array<double, 2>& fz, double T);
   void updateForceDifference(const SimTK::State& s, const Eigen::Vector2d& p_d, const std::array<double, 2>& fz,
                              double t, double T);
-  void updateLanding(const SimTK::State& s, const std::array<double, 2>& fz, double t, double T);
   Eigen::Isometry3d footTarget(int side, double t) const;
 
   const Robot& robot_;
@@ -225,18 +193,6 @@ class WalkingController {
   Eigen::Vector2d pelvis_lead_ = Eigen::Vector2d::Zero(), pelvis_acc_ = Eigen::Vector2d::Zero();
   std::array<bool, 2> airborne_{false, false};  ///< left the ground in its step's swing
   std::array<bool, 2> landing_{false, false};   ///< in the air or landed, not yet loaded
-  /// Landing control per foot: on the ground, swinging (tracking its plan), descending after
-  /// its planned landing, or touched down before its plan's swing ended (held there); and its
-  /// sole height offset, m.
-  enum class LandPhase { Ground, Swing, Descend, Landed };
-  std::array<LandPhase, 2> land_phase_{LandPhase::Ground, LandPhase::Ground};
-  std::array<double, 2> land_dz_{0, 0};
-  std::array<int, 2> land_step_{0, 0};       ///< the step a swinging foot is in
-  std::array<double, 2> t_land_{0, 0};       ///< and its planned landing
-  /// A swinging foot's planned sole height: the plan's, but never below a descent at
-  /// LandingParams::descent_speed_m_s reaching 0 at the planned landing (and going on below).
-  double landingHeight(int side, double t) const;
-  double t_prev_tick_ = -1, tick_ = 0;
   Eigen::Vector3d com_offset_B_ = Eigen::Vector3d::Zero();  ///< whole-body COM from the pelvis
   WalkingStatus status_;
   bool started_ = false;
