@@ -250,6 +250,7 @@ struct RenderStats {
 RenderStats renderTrial(const RenderCliOptions& o, bool quiet) {
   // Everything the user gave is checked before the trial runs.
   if (o.out.empty()) throw InputError("--out: an output directory is required");
+  experiments::requireWritableOutput(o.out);
   render::VideoParams video;
   video.width = o.width;
   video.height = o.height;

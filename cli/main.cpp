@@ -199,6 +199,7 @@ std::vector<duet::robot::StepCommand> readFootsteps(const std::string& path) {
 
 int runWalk(const ModelOptions& o, const WalkOptions& w) {
   if (w.out.empty()) throw duet::InputError("--out: an output directory is required");
+  duet::experiments::requireWritableOutput(w.out);
   if (!(w.duration > 0)) throw duet::InputError("--duration: must be > 0");
   duet::experiments::WalkParams p;
   p.duration_s = w.duration;
@@ -281,6 +282,7 @@ struct TrialOptions {
 
 int runTrial(const ModelOptions& o, const TrialOptions& t) {
   if (t.out.empty()) throw duet::InputError("--out: an output directory is required");
+  duet::experiments::requireWritableOutput(t.out);
   if (!t.partner.empty() && t.partner != "none" && t.partner != "human")
     throw duet::InputError("--partner: '" + t.partner + "' is not one of human, none");
   duet::experiments::WalkParams p = duet::experiments::defaultTrialParams();

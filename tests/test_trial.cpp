@@ -204,6 +204,13 @@ TEST(Trial, BadInputExitsTwoNamingTheKey) {
   EXPECT_NE(err.find("signal.torso_dq"), std::string::npos) << err;
   EXPECT_EQ(run("--signals NS --set no.such_key=1", err), 2);
   EXPECT_NE(err.find("no.such_key"), std::string::npos) << err;
+  // An --out that cannot be created is refused before the trial runs (it used to run 30 s,
+  // then fail with exit 1): /proc takes no new directories, even from root.
+  const std::string cmd = std::string(DUET_CLI) + " trial --signals HW --out /proc/duet_nope/x > /dev/null 2> " + out + ".err";
+  EXPECT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 2);
+  std::ifstream in(out + ".err");
+  std::getline(in, err);
+  EXPECT_NE(err.find("--out"), std::string::npos) << err;
   EXPECT_FALSE(std::ifstream(out + "/summary.json").good());
 }
 

@@ -719,6 +719,19 @@ std::string csvEscape(const std::string& s) {
 
 }  // namespace
 
+void requireWritableOutput(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path at = fs::absolute(dir, ec);
+  if (ec) throw InputError("--out: '" + dir + "': " + ec.message());
+  if (fs::exists(at, ec) && !fs::is_directory(at, ec)) throw InputError("--out: '" + dir + "' is not a directory");
+  while (!fs::exists(at, ec) && at.has_parent_path() && at != at.parent_path()) at = at.parent_path();
+  if (!fs::is_directory(at, ec)) throw InputError("--out: '" + dir + "' cannot be created ('" + at.string() + "' is not a directory)");
+  std::string probe = (at / ".duet_probe_XXXXXX").string();
+  if (!mkdtemp(probe.data())) throw InputError("--out: '" + dir + "' is not writable (in '" + at.string() + "')");
+  fs::remove(probe, ec);
+}
+
 void writeWalkOutputs(const WalkResult& r, const WalkParams& p, const std::string& dir) {
   std::filesystem::create_directories(dir);
   nlohmann::json j;

@@ -127,6 +127,12 @@ std::vector<double> openArmPosture();
 WalkResult runWalk(std::shared_ptr<const robot::RobotModel> model, const WalkParams& params,
                    const std::function<void(double)>& progress = {});
 
+/// Checks before a run that `dir` can take its outputs: a writable directory, or a path whose
+/// nearest existing ancestor is a writable directory (the outputs create the rest). Probes by
+/// making and removing a temporary directory there (permission bits do not stop root); creates
+/// nothing that stays. @throws duet::InputError naming --out.
+void requireWritableOutput(const std::string& dir);
+
 /// Writes DIR/summary.json, timeseries.csv, events.csv (each to a temporary name, then renamed).
 /// `summary_extra` is merged into the summary (e.g. the resolved configuration).
 void writeWalkOutputs(const WalkResult& r, const WalkParams& p, const std::string& dir);
