@@ -229,7 +229,7 @@ Eigen::VectorXd HumanPartner::getJointPositions(const SimTK::State& s) const {
   return q;
 }
 
-void HumanPartner::place(SimTK::State& s, double step_s) {
+void HumanPartner::place(SimTK::State& s, double control_period_s) {
   using human::JointChain;
   matter_.getSystem().realize(s, SimTK::Stage::Position);
   const SimTK::Transform X_GR = robot_.findLinkTransformInGround(s, ReemcNames::base);
@@ -330,8 +330,8 @@ void HumanPartner::place(SimTK::State& s, double step_s) {
   X_WP.translation().z() -= lowest + depth;
   root.setQToFitTransform(s, toSimTK(X_WP));
   matter_.getSystem().realize(s, SimTK::Stage::Velocity);
-  impedance_->useStepDamping(s, step_s);
-  hands_->useStepDamping(s, step_s);
+  impedance_->useStepDamping(s, control_period_s);
+  hands_->useStepDamping(s, control_period_s);
 
   std::array<human::FootPose, 2> feet;
   for (int side = 0; side < 2; ++side) {
@@ -412,6 +412,17 @@ void HumanPartner::tick(SimTK::State& s, double dt) {
   }
   events_.insert(events_.end(), out.events.begin(), out.events.end());
   updateGravityCompensation(s);
+  s.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
+}
+
+HumanPartner::Commands HumanPartner::getCommands() const {
+  return {*q_c_, *qdot_c_, impedance_->tau_g};
+}
+
+void HumanPartner::setCommands(SimTK::State& s, const Commands& c) {
+  *q_c_ = c.q_c;
+  *qdot_c_ = c.qdot_c;
+  impedance_->tau_g = c.tau_g;
   s.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
 }
 

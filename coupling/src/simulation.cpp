@@ -136,7 +136,7 @@ void CoSimulation::placeStanding(const std::vector<double>& q, double x, double 
   if (!params_.weld_base)
     base.setQToFitTransform(state_, SimTK::Transform(SimTK::Vec3(x, y, -lowest - depth)));
   system_.realize(state_, SimTK::Stage::Position);
-  if (partner_) partner_->place(state_, integrationStep());
+  if (partner_) partner_->place(state_, params_.control_period_s);
 }
 
 void CoSimulation::evaluate() {
@@ -154,14 +154,36 @@ void CoSimulation::evaluate() {
 }
 
 void CoSimulation::advance(const Controller& controller) {
+  // With one substep the first evaluation already fixed the period's accelerations; with more,
+  // the commands are held so that substeps refine the integration, not the control delay (a
+  // 0.2 ms step used to let new commands act 1.8 ms sooner than the 2 ms one).
+  const bool hold = params_.substeps > 1;
   for (int k = 0; k < params_.substeps; ++k) {
     evaluate();
-    if (k == 0 && controller) controller(robot_->readSensors(state_, A_GB_));
-    if (k == 0 && partner_) partner_->tick(state_, params_.control_period_s);
+    if (k == 0) {
+      if (hold) held_ = captureCommands();
+      if (controller) controller(robot_->readSensors(state_, A_GB_));
+      if (partner_) partner_->tick(state_, params_.control_period_s);
+      if (hold) exchangeHeldCommands();  // the old ones act again; the new ones wait
+    }
     ground_->commitStep(state_);
     if (partner_) partner_->commitStep(state_);
     integrate(udot_);
   }
+  if (hold) exchangeHeldCommands();
+}
+
+CoSimulation::HeldCommands CoSimulation::captureCommands() const {
+  HeldCommands c{robot_->commands(), robot_->commandVelocities(), {}};
+  if (partner_) c.partner = partner_->getCommands();
+  return c;
+}
+
+void CoSimulation::exchangeHeldCommands() {
+  HeldCommands now = captureCommands();
+  robot_->setCommands(state_, held_.q, held_.qdot);
+  if (partner_) partner_->setCommands(state_, held_.partner);
+  held_ = std::move(now);
 }
 
 void CoSimulation::integrate(const SimTK::Vector& udot) {

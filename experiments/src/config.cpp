@@ -223,6 +223,7 @@ const std::vector<Key>& keys() {
       ranged("human.k_pronation", 0, 100, [](WalkParams& p) -> double& { return p.partner.follower.impedance.k_pronation; }),
       ranged("human.feet_tangential_stiffness_N_per_m", 1e3, 1e8, [](WalkParams& p) -> double& { return p.partner.feet_ground.tangential_stiffness_N_per_m; }),
       ranged("human.feet_normal_damping_N_s_per_m", 0, 1e6, [](WalkParams& p) -> double& { return p.partner.feet_ground.normal_damping_N_s_per_m; }),
+      ranged("human.feet_tangential_damping_N_s_per_m", 0, 1e6, [](WalkParams& p) -> double& { return p.partner.feet_ground.tangential_damping_N_s_per_m; }),
       ranged("hands.friction", 0, 3, [](WalkParams& p) -> double& { return p.partner.hands.friction_coefficient; }),
   };
   return table;

@@ -24,9 +24,9 @@ struct PartnerParams {
   human::HumanParams body;
   human::FollowerParams follower;
   HandContactParams hands;
-  /// The follower's soles on the ground: the robot's law with less normal damping, since
-  /// the lighter body chattered at 500 Hz with the robot's (docs/parameters.md).
-  GroundContactParams feet_ground{5e5, 5e3, 1e5, 1e3, 0.8};
+  /// The follower's soles on the ground: the robot's law with less normal and tangential
+  /// damping, since the lighter body chattered at 500 Hz with the robot's (docs/parameters.md).
+  GroundContactParams feet_ground{5e5, 5e3, 1e5, 200, 0.8};
   robot::ServoParams leg_servo;      ///< the reduced lower body's joint servos
   double distance_m = 0.70;          ///< pelvis to pelvis along x at the start (box_step.md);
                                      ///< closer if the arms cannot reach from there
@@ -37,8 +37,8 @@ struct PartnerParams {
   double arm_stiffness_scale = 1;    ///< scales every trunk and arm stiffness and damping
   double reaction_time_scale = 1;    ///< scales every channel's reaction delay
   /// Sensory channels in use (off: the ablations). Haptic is the hands' spacing, off by default:
-  /// the follower's timing with it is not converged at the 2 ms step (10%, docs/follower.md);
-  /// the hand-force channel also needs follower.perception.force.enabled (off by default).
+  /// with it, 2 of the protocol's 286 trials end in a follower fall (docs/follower.md); the
+  /// hand-force channel also needs follower.perception.force.enabled (off by default).
   bool haptic = false, visual = true, audio = true;
   /// Dance experience 1..5 sets the familiarity with the pattern, (level - 1) / 4 (the
   /// protocol's pattern knowledge); 0 leaves follower.perception.familiarity0.
@@ -57,12 +57,20 @@ class HumanPartner {
                GroundContact& ground, const robot::Robot& robot);
 
   /// Puts the follower in the open position facing the robot (which must already be placed),
-  /// feet on the ground, and starts its controller. step_s: the integration step (s), for which
-  /// the joint damping is made implicit.
-  void place(SimTK::State& s, double step_s);
+  /// feet on the ground, and starts its controller. control_period_s (s): the step for which
+  /// the joint and palm damping are made stable (useStepDamping). It is the control period,
+  /// not the integration step, so that substeps integrate the same model more finely.
+  void place(SimTK::State& s, double control_period_s);
   /// One control tick (after the period's dynamics evaluation): senses, decides, commands.
   void tick(SimTK::State& s, double dt);
   void commitStep(const SimTK::State& s) { hands_->commitStep(s); }
+  /// What tick() commands: the leg servos' targets (rad, rad/s, by joint) and the trunk and arm
+  /// gravity compensation (N m), as a value, so CoSimulation can hold them over a period.
+  struct Commands {
+    std::vector<double> q_c, qdot_c, tau_g;
+  };
+  Commands getCommands() const;
+  void setCommands(SimTK::State& s, const Commands& c);
   void hear(const human::SpeechCue& c) { follower_->hear(c); }
 
   const human::HumanBody& body() const { return body_; }

@@ -56,7 +56,8 @@ class CoSimulation {
 
   /// Advances one control period. `controller` receives the sensors read at the period's
   /// start and may call setCommands(); new commands act from the next period (one-sample
-  /// delay, as in a sampled servo loop). The partner's controller runs after it.
+  /// delay, as in a sampled servo loop), whatever the substeps. The partner's controller runs
+  /// after it, with the same delay.
   using Controller = std::function<void(const robot::RobotSensors&)>;
   void advance(const Controller& controller = {});
   /// Sets (replaces) a constant external force, N in Ground, at point p_L (m, in the frame
@@ -74,6 +75,14 @@ class CoSimulation {
  private:
   void evaluate();
   void integrate(const SimTK::Vector& udot);
+  /// The robot's and the partner's commands in force, and their exchange with held_ (advance()
+  /// holds a period's new commands until its end when it has substeps).
+  struct HeldCommands {
+    std::vector<double> q, qdot;
+    HumanPartner::Commands partner;
+  };
+  HeldCommands captureCommands() const;
+  void exchangeHeldCommands();
 
   SimulationParams params_;
   SimTK::MultibodySystem system_;
@@ -89,6 +98,7 @@ class CoSimulation {
   SimTK::State state_;
   SimTK::Vector udot_, qdot_;
   SimTK::Vector_<SimTK::SpatialVec> A_GB_;
+  HeldCommands held_;
 };
 
 }  // namespace duet::coupling

@@ -113,6 +113,7 @@ class Robot {
   void setCommands(SimTK::State& s, const std::vector<double>& q_c,
                    const std::vector<double>& qdot_c = {}) const;
   const std::vector<double>& commands() const { return commands_->q; }
+  const std::vector<double>& commandVelocities() const { return commands_->qdot; }
 
   /// Reads all sensors. Requires the Dynamics stage and the bodies' spatial accelerations
   /// A_GB (one per body, Ground; e.g. from SimbodyMatterSubsystem::calcAccelerationIgnoringConstraints).
