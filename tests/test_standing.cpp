@@ -96,6 +96,32 @@ TEST(Standing, RobotForwardDynamicsEqualsTheArticulatedBodySolve) {
   expectSameAccelerations(p);
 }
 
+// A command set during a control period acts from the next one, with one substep or ten: the
+// welded robot at rest does not move in the period the elbow is commanded 0.1 rad away, and
+// does in the next. With the new command acting after the first substep (the old loop) ten
+// substeps moved it 5.8e-4 rad in the first period (0.5 w^2 0.1 (1.8 ms)^2).
+double elbowAfter(int substeps, int periods) {
+  duet::coupling::SimulationParams p;
+  p.weld_base = true;
+  p.substeps = substeps;
+  duet::coupling::CoSimulation sim(model(), p);
+  sim.placeStanding(duet::experiments::standingPosture());
+  const int elbow = sim.robot().jointIndex("arm_left_4_joint");
+  const double q0 = sim.robot().getJointPositions(sim.getState())[elbow];
+  std::vector<double> q_c = sim.robot().commands();
+  q_c[elbow] += 0.1;
+  sim.advance([&](const duet::robot::RobotSensors&) { sim.setCommands(q_c); });
+  for (int k = 1; k < periods; ++k) sim.advance();
+  return sim.robot().getJointPositions(sim.getState())[elbow] - q0;
+}
+
+TEST(Simulation, NewCommandsActFromTheNextPeriodAtAnySubstepCount) {
+  for (int substeps : {1, 10}) EXPECT_NEAR(elbowAfter(substeps, 1), 0.0, 1e-12) << substeps;
+  // The next period: the servo's response, 0.5 w^2 0.1 T^2 = 7.2e-4 rad for T = 2 ms
+  // (semi-implicit Euler gives twice that in a single step, 1.1 times in ten).
+  for (int substeps : {1, 10}) EXPECT_GT(elbowAfter(substeps, 2), 5e-4) << substeps;
+}
+
 TEST(Standing, IsDeterministic) {
   StandingParams p;
   p.duration_s = 1.0;
