@@ -139,8 +139,7 @@ void Follower::decide(const FollowerInput& in, FollowerOutput& out) {
 }
 
 bool Follower::evidenceSuffices(double t) const {
-  const int n = int(pattern_.size());
-  const int expected = ((expected_ % n) + n) % n;
+  const int expected = decision_.expected();
   const int h = decision_.best();
   if (h == expected || t - go_since_ >= p_.unexpected_wait_s) return true;
   return decision_.logPosterior(h) - decision_.logPosterior(expected) >= std::log(p_.unexpected_step_ratio);

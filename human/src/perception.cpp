@@ -46,7 +46,7 @@ void Perception::push(Percept p) {
 void Perception::observe(const WorldCues& w) {
   if (first_) {
     force_base_ = w.hand_force;
-    spacing_base_ = (w.hand_offset[0] - w.hand_offset[1]).dot(w.follower_left);
+    spacing_base_ = calcSpacing(w);
     yaw_base_ = w.robot_torso_yaw;
     feet_rest_ = feet_last_ = w.robot_feet;
     t_last_ = w.t;
@@ -148,13 +148,17 @@ std::vector<double> Perception::spacingLikelihood(int sign, const Eigen::Vector2
   return l;
 }
 
+double Perception::calcSpacing(const WorldCues& w) {
+  return (w.hand_offset[0] - w.hand_offset[1]).dot(w.follower_left);
+}
+
 void Perception::observeSpacing(const WorldCues& w, double a) {
   // Haptic displacement: a hand signal pushes one hand towards the other or pulls it away, which
   // changes the hands' lateral spacing; the partners' sway and the follower's own steps move both
   // hands together and leave it (measured in the dance without a cue: under 5 mm in 0.5 s, and
   // 8 mm under TR's torso turn; under HW at 1.5 N 17-30 mm for the side and diagonal steps).
   const ChannelParams& c = p_.displacement;
-  const double spacing = (w.hand_offset[0] - w.hand_offset[1]).dot(w.follower_left);
+  const double spacing = calcSpacing(w);
   const double d = spacing - spacing_base_;
   const double m = std::abs(d);
   if (m <= c.threshold) spacing_above_since_ = w.t;
@@ -212,8 +216,9 @@ Decision::Decision(const PerceptionParams& p, int pattern_size)
 
 void Decision::reset(int expected, double familiarity) {
   const int n = int(log_post_.size());
+  expected_ = ((expected % n) + n) % n;
   for (int h = 0; h < n; ++h)
-    log_post_[h] = h == ((expected % n) + n) % n ? 0.0 : std::log(std::max(1e-9, 1 - prior_ratio_ * familiarity));
+    log_post_[h] = h == expected_ ? 0.0 : std::log(std::max(1e-9, 1 - prior_ratio_ * familiarity));
   n_ = 0;
 }
 

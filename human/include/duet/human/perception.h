@@ -121,6 +121,8 @@ class Perception {
   std::vector<double> directionLikelihood(const Eigen::Vector2d& u, double sd, int side, double side_l) const;
   std::vector<double> spacingLikelihood(int sign, const Eigen::Vector2d& follower_left) const;
   void observeSpacing(const WorldCues& w, double a);
+  /// The hands' lateral spacing, (left - right) along the follower's left, m.
+  static double calcSpacing(const WorldCues& w);
   void push(Percept p);
 
   PerceptionParams p_;
@@ -157,6 +159,7 @@ class Decision {
   int bestForFoot(const std::vector<PatternStep>& pattern, int foot) const;
   double confidence() const;   ///< posterior of best()
   double logPosterior(int h) const { return log_post_[std::size_t(h)]; }  ///< unnormalised
+  int expected() const { return expected_; }  ///< reset()'s expected step, in 0..size-1
   int numPercepts() const { return n_; }
   /// The follower's familiarity after `steps` steps of exposure.
   static double familiarity(const PerceptionParams& p, double steps);
@@ -164,7 +167,7 @@ class Decision {
  private:
   double prior_ratio_;
   std::vector<double> log_post_;
-  int n_ = 0;
+  int n_ = 0, expected_ = 0;
 };
 
 }  // namespace duet::human
