@@ -8,6 +8,7 @@
 #include "duet/constants.h"
 #include "duet/coupling/human_partner.h"
 #include "duet/human/balance.h"
+#include "duet/human/follower.h"
 #include "duet/human/kinematics.h"
 #include "duet/human/perception.h"
 #include "duet/robot/multibody_builder.h"
@@ -65,6 +66,31 @@ TEST(FollowerBalance, AStepLiftsAndLandsOnTheTarget) {
   EXPECT_NEAR(t_lift, b.params().weight_shift_s, 1.5e-3);
   EXPECT_NEAR(t_land - t_lift, b.params().swing_s, 1.5e-3);
   EXPECT_LT((b.feet()[1].p - Eigen::Vector2d(0.13, -0.08)).norm(), 1e-12);
+}
+
+// The legs' pelvis command turns against the measured tilt by the gain, about the tilt's own
+// axis, and keeps the walking yaw: the measured pelvis rolled 0.05 rad and pitched 0.03 rad at
+// yaw pi (the follower facing the robot).
+TEST(FollowerBalance, PelvisCommandTiltsAgainstTheMeasuredTilt) {
+  const double yaw = 3.141592653589793;
+  const Eigen::Matrix3d R_yaw = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d R_tilt = (Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitX()) *
+                                  Eigen::AngleAxisd(0.03, Eigen::Vector3d::UnitY())).toRotationMatrix();
+  const Eigen::Matrix3d measured = R_tilt * R_yaw;
+  const Eigen::Vector3d z_measured = measured.col(2);
+  const double tilt = std::acos(z_measured.z());
+  for (double gain : {0.0, 0.5, 1.0, 2.0}) {
+    const Eigen::Matrix3d c = human::calcPelvisOrientationCommand(yaw, measured, gain);
+    const Eigen::Vector3d z = c.col(2);
+    EXPECT_NEAR(std::acos(z.z()), gain * tilt, 1e-12) << gain;  // tilted by gain x the angle
+    if (gain > 0) {                                                // ... the other way
+      const Eigen::Vector2d away = -z_measured.head<2>().normalized();
+      EXPECT_NEAR(z.head<2>().normalized().dot(away), 1.0, 1e-12) << gain;
+    }
+    // The tilt is about a horizontal axis: the heading (x projected, as seen from above) stays.
+    const Eigen::Matrix3d untilted = Eigen::Quaterniond::FromTwoVectors(z, Eigen::Vector3d::UnitZ()) * c;
+    EXPECT_NEAR(std::remainder(std::atan2(untilted(1, 0), untilted(0, 0)) - yaw, 2 * yaw), 0.0, 1e-12) << gain;
+  }
 }
 
 TEST(FollowerPerception, DetectsAForceChangeAboveThresholdAfterItsDelay) {

@@ -147,6 +147,52 @@ TEST(Partner, HoldsStillAtTheControlPeriodAsAtAFinerStep) {
   EXPECT_GT(std::abs(robot_law.com_x - fine.com_x), 1e-4);
 }
 
+
+// The pelvis-tilt reflex in the coupled simulation: the standing follower is set rolling as
+// one piece about its left sole's outer edge (0.3 rad/s, its right foot lifting), as a
+// follower rolled on its stance sole in a protocol fall. With the reflex the ankles and hips
+// turn it back; without it the legs hold their shape and only gravity and the hands act.
+struct Roll {
+  double peak_rad = 0, end_rad = 0;  // pelvis tilt: largest over 1.5 s, and at the end
+};
+
+Roll rollAboutTheLeftSole(double tilt_gain) {
+  coupling::SimulationParams p = withPartner();
+  p.partner->follower.pelvis_tilt_gain = tilt_gain;
+  Standing w(p);
+  const auto* h = w.sim.partner();
+  SimTK::State& s = w.sim.updState();
+  w.sim.system().realize(s, SimTK::Stage::Position);
+  // The pivot: the left sole's lowest corner furthest to the follower's left (-y W).
+  const std::vector<SimTK::Vec3> corners = w.sim.ground().findBoxCornersInGround(s, h->soleBox(0));
+  SimTK::Vec3 edge = corners[0];
+  for (const SimTK::Vec3& c : corners)
+    if (c[1] < edge[1] - 1e-9 || (c[1] < edge[1] + 1e-9 && c[2] < edge[2])) edge = c;
+  const auto& root = w.sim.system().getMatterSubsystem().getMobilizedBody(h->root());
+  const SimTK::Vec3 omega(0.3, 0, 0);  // rad/s about +x W: the top moves to the follower's left
+  root.setUToFitVelocity(s, SimTK::SpatialVec(omega, omega % (root.getBodyOriginLocation(s) - edge)));
+  Roll r;
+  auto tilt = [&] {
+    w.sim.system().realize(w.sim.getState(), SimTK::Stage::Position);
+    return std::acos(std::clamp(h->findSegmentTransform(w.sim.getState(), "pelvis").z()[2], -1.0, 1.0));
+  };
+  w.run(1.5, [&] { r.peak_rad = std::max(r.peak_rad, tilt()); });
+  r.end_rad = tilt();
+  return r;
+}
+
+TEST(Partner, TurnsItsPelvisBackUprightAfterARoll) {
+  const double gain = coupling::PartnerParams{}.follower.pelvis_tilt_gain;
+  ASSERT_GT(gain, 0);
+  const Roll with = rollAboutTheLeftSole(gain), without = rollAboutTheLeftSole(0);
+  std::cout << "pelvis tilt peak / end: reflex " << with.peak_rad << " / " << with.end_rad << " rad, none "
+            << without.peak_rad << " / " << without.end_rad << " rad\n";
+  // Measured: peak 0.020 against 0.036 rad; after 1.5 s 0.0005 against 0.013 rad (without the
+  // reflex the body stays on its sole's edge). Margins: half the measured differences or more.
+  EXPECT_LT(with.peak_rad, 0.77 * without.peak_rad);
+  EXPECT_LT(with.end_rad, 0.1 * without.end_rad);
+  EXPECT_GT(without.end_rad, 0.005);
+}
 }  // namespace
 
 namespace {

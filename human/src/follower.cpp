@@ -18,6 +18,12 @@ bool isLegJoint(const std::string& name) {
          name.find("_ankle_") != std::string::npos;
 }
 
+Eigen::Matrix3d calcPelvisOrientationCommand(double yaw, const Eigen::Matrix3d& R_W_pelvis, double tilt_gain) {
+  const Eigen::AngleAxisd tilt(Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), R_W_pelvis.col(2)));
+  return Eigen::AngleAxisd(-tilt_gain * tilt.angle(), tilt.axis()).toRotationMatrix() *
+         Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
 namespace {
 
 SoleShape soleOf(const HumanBody& body) {
@@ -169,7 +175,7 @@ FollowerOutput Follower::update(const FollowerInput& in, double dt) {
   pelvis_offset_ += a * ((in.X_W_pelvis.translation() - in.com).head<2>() - pelvis_offset_);
   Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
   X_WP.translation() << out.balance.com + pelvis_offset_, pelvis_height_;
-  X_WP.linear() = Eigen::AngleAxisd(pelvis_yaw_, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X_WP.linear() = calcPelvisOrientationCommand(pelvis_yaw_, in.X_W_pelvis.linear(), p_.pelvis_tilt_gain);
 
   const Eigen::VectorXd q_prev = q_c_;
   for (int side = 0; side < 2; ++side) {

@@ -46,7 +46,7 @@ void Perception::push(Percept p) {
 void Perception::observe(const WorldCues& w) {
   if (first_) {
     force_base_ = w.hand_force;
-    spacing_base_ = calcSpacing(w);
+    spacing_base_ = spacing_neutral_ = calcSpacing(w);
     yaw_base_ = w.robot_torso_yaw;
     feet_rest_ = feet_last_ = w.robot_feet;
     t_last_ = w.t;
@@ -81,7 +81,7 @@ void Perception::observe(const WorldCues& w) {
     for (int i = 0; i < 2; ++i) base[i] += a * (x[i] - base[i]);
   };
   haptic(p_.force, w.hand_force, force_base_, armed_force_, "force", p_.force_weber_fraction, force_above_since_);
-  observeSpacing(w, a);
+  observeSpacing(w, dt);
 
   // Visual: a change of the robot's torso yaw. Its direction is the evidence: the pattern
   // turns the torso from the previous step's yaw to this step's, so a step whose yaw differs
@@ -152,7 +152,7 @@ double Perception::calcSpacing(const WorldCues& w) {
   return (w.hand_offset[0] - w.hand_offset[1]).dot(w.follower_left);
 }
 
-void Perception::observeSpacing(const WorldCues& w, double a) {
+void Perception::observeSpacing(const WorldCues& w, double dt) {
   // Haptic displacement: a hand signal pushes one hand towards the other or pulls it away, which
   // changes the hands' lateral spacing; the partners' sway and the follower's own steps move both
   // hands together and leave it (measured in the dance without a cue: under 5 mm in 0.5 s, and
@@ -161,16 +161,19 @@ void Perception::observeSpacing(const WorldCues& w, double a) {
   const double spacing = calcSpacing(w);
   const double d = spacing - spacing_base_;
   const double m = std::abs(d);
+  // A change back towards where the leader's hands rest is the release of a cue, not a cue.
+  const bool release = std::abs(spacing - spacing_neutral_) < std::abs(spacing_base_ - spacing_neutral_);
   if (m <= c.threshold) spacing_above_since_ = w.t;
   if (c.enabled && armed_spacing_ && m > c.threshold && w.t - spacing_above_since_ >= p_.haptic_hold_s &&
-      !self_motion_) {
+      !self_motion_ && !(p_.ignore_releases && release)) {
     armed_spacing_ = false;
     const int seen = d + draw(0.25 * c.threshold) > 0 ? 1 : -1;
     push({w.t + delay(c), w.t, "displacement", spacingLikelihood(seen, w.follower_left), m / c.threshold});
   } else if (m < 0.5 * c.threshold) {
     armed_spacing_ = true;
   }
-  spacing_base_ += a * (spacing - spacing_base_);
+  spacing_base_ += std::clamp(dt / p_.baseline_tau_s, 0.0, 1.0) * (spacing - spacing_base_);
+  spacing_neutral_ += std::clamp(dt / p_.neutral_tau_s, 0.0, 1.0) * (spacing - spacing_neutral_);
 }
 
 void Perception::hear(const SpeechCue& s) {

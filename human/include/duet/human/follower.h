@@ -24,6 +24,12 @@ std::vector<std::string> revoluteJoints(const HumanBody& body);
 /// Whether a joint is a leg joint (hip, knee, ankle): those follow position commands.
 bool isLegJoint(const std::string& name);
 
+/// The pelvis orientation R_WP the legs are solved for: the walking yaw (rad), tilted against
+/// the measured tilt of R_W_pelvis by `tilt_gain` times its angle, about its axis. 0 plans an
+/// upright pelvis whatever the body does; above 0 a body rolling on its soles as one piece is
+/// turned back by its ankles and hips (the standing reflexes, Horak & Nashner 1986).
+Eigen::Matrix3d calcPelvisOrientationCommand(double yaw, const Eigen::Matrix3d& R_W_pelvis, double tilt_gain);
+
 /// Joint impedance of the trunk and arms (docs/parameters.md gives the sources).
 struct ImpedanceParams {
   /// Shoulder flexion / elbow flexion stiffness, N m/rad (Shadmehr & Mussa-Ivaldi 1994).
@@ -58,6 +64,12 @@ struct FollowerParams {
   double unexpected_step_ratio = 10;
   double unexpected_wait_s = 0.4;
   double pelvis_offset_tau_s = 0.1;  ///< low-pass of the measured pelvis-COM offset
+  /// Counter-tilt of the legs' pelvis command per radian of measured pelvis tilt
+  /// (calcPelvisOrientationCommand). At 0 a 53-kg follower rolled 4.8 degrees on its stance
+  /// sole in a side step, its swing foot touched down early and lifted the body 2 cm, a palm
+  /// let go, and it fell (protocol seed 2, participant 11, HW+TR); 0.5, 1 and 2 held the
+  /// pelvis within 0.2 degrees there. docs/parameters.md.
+  double pelvis_tilt_gain = 1.0;
   int ik_iterations = 3;
 };
 

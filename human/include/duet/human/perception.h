@@ -67,6 +67,8 @@ struct PerceptionParams {
   ChannelParams audio{true, 0.15, 0.02, 0, 0};              ///< after the sentence ends
   double baseline_tau_s = 0.5;    ///< haptic changes are measured against this low-pass
   double haptic_hold_s = 0.1;     ///< a haptic change must last this long to be felt as a cue
+  bool ignore_releases = false;   ///< TEMP
+  double neutral_tau_s = 4.0;     ///< TEMP
   /// Nothing is detected before this time: the partners settle into the hold first (the
   /// robot's plan holds still for its first 1.6 s).
   double attend_after_s = 1.0;
@@ -120,7 +122,7 @@ class Perception {
   Eigen::Vector2d noisyDirection(const Eigen::Vector2d& v, double sd);
   std::vector<double> directionLikelihood(const Eigen::Vector2d& u, double sd, int side, double side_l) const;
   std::vector<double> spacingLikelihood(int sign, const Eigen::Vector2d& follower_left) const;
-  void observeSpacing(const WorldCues& w, double a);
+  void observeSpacing(const WorldCues& w, double dt);
   /// The hands' lateral spacing, (left - right) along the follower's left, m.
   static double calcSpacing(const WorldCues& w);
   void push(Percept p);
@@ -134,6 +136,7 @@ class Perception {
   // signal is back below half of it (edge-triggered, with hysteresis).
   std::array<Eigen::Vector2d, 2> force_base_;
   double spacing_base_ = 0, spacing_above_since_ = 0;  ///< the hands' spacing along follower_left, m
+  double spacing_neutral_ = 0;  ///< its slow average: where the leader's hands rest, m
   bool armed_spacing_ = true;
   double yaw_base_ = 0;
   double force_above_since_ = 0;
