@@ -340,11 +340,12 @@ namespace {
 
 // Issue 5's HW criterion: the follower feels the hand cue (the hands' spacing changing) and steps
 // sooner than with sight alone; with its haptic channel off (the ablation) HW is no faster than
-// NS. Measured in these 30-s trials: HW 0.326 s, NS 0.367 s, HW without touch 0.356 s (the
-// remaining 10 ms is the robot's schedule: HW's 0.5-s cue before each lift-off).
+// NS. Measured in these 30-s trials: HW 0.330 s, NS 0.363 s, HW without touch 0.356 s (the
+// remaining 7 ms is the robot's schedule: HW's 0.5-s cue before each lift-off).
 TEST(Partner, AHandCueShortensTheLagAndTheAblationRemovesIt) {
-  const auto hw = runTrial("HW", {{"human.haptic", "on"}});
-  const auto ns = runTrial("NS", {{"human.haptic", "on"}});
+  ASSERT_TRUE(coupling::PartnerParams{}.haptic);  // touch on by default
+  const auto hw = runTrial("HW", {});
+  const auto ns = runTrial("NS", {});
   const auto numb = runTrial("HW", {{"human.haptic", "off"}});
   for (const auto* r : {&hw, &ns, &numb}) {
     ASSERT_TRUE(r->follower.present);
@@ -353,10 +354,10 @@ TEST(Partner, AHandCueShortensTheLagAndTheAblationRemovesIt) {
   }
   std::cout << "mean lag HW " << hw.follower.mean_lag_s << " s, NS " << ns.follower.mean_lag_s
             << " s, HW without touch " << numb.follower.mean_lag_s << " s\n";
-  // Half the measured differences (0.041 s, 0.030 s) as margins; 0.03 s is a quarter of the
+  // Half the measured differences (0.034 s, 0.027 s) as margins; 0.03 s is a quarter of the
   // touch-to-vision reaction-time difference, the most the schedule could explain.
-  EXPECT_LT(hw.follower.mean_lag_s, ns.follower.mean_lag_s - 0.02);
-  EXPECT_GT(numb.follower.mean_lag_s, hw.follower.mean_lag_s + 0.015);
+  EXPECT_LT(hw.follower.mean_lag_s, ns.follower.mean_lag_s - 0.017);
+  EXPECT_GT(numb.follower.mean_lag_s, hw.follower.mean_lag_s + 0.013);
   EXPECT_NEAR(numb.follower.mean_lag_s, ns.follower.mean_lag_s, 0.03);
 }
 

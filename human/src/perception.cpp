@@ -46,7 +46,7 @@ void Perception::push(Percept p) {
 void Perception::observe(const WorldCues& w) {
   if (first_) {
     force_base_ = w.hand_force;
-    spacing_base_ = spacing_neutral_ = calcSpacing(w);
+    spacing_base_ = calcSpacing(w);
     yaw_base_ = w.robot_torso_yaw;
     feet_rest_ = feet_last_ = w.robot_feet;
     t_last_ = w.t;
@@ -161,19 +161,16 @@ void Perception::observeSpacing(const WorldCues& w, double dt) {
   const double spacing = calcSpacing(w);
   const double d = spacing - spacing_base_;
   const double m = std::abs(d);
-  // A change back towards where the leader's hands rest is the release of a cue, not a cue.
-  const bool release = std::abs(spacing - spacing_neutral_) < std::abs(spacing_base_ - spacing_neutral_);
   if (m <= c.threshold) spacing_above_since_ = w.t;
   if (c.enabled && armed_spacing_ && m > c.threshold && w.t - spacing_above_since_ >= p_.haptic_hold_s &&
-      !self_motion_ && !(p_.ignore_releases && release)) {
+      !self_motion_) {
     armed_spacing_ = false;
     const int seen = d + draw(0.25 * c.threshold) > 0 ? 1 : -1;
     push({w.t + delay(c), w.t, "displacement", spacingLikelihood(seen, w.follower_left), m / c.threshold});
   } else if (m < 0.5 * c.threshold) {
     armed_spacing_ = true;
   }
-  spacing_base_ += std::clamp(dt / p_.baseline_tau_s, 0.0, 1.0) * (spacing - spacing_base_);
-  spacing_neutral_ += std::clamp(dt / p_.neutral_tau_s, 0.0, 1.0) * (spacing - spacing_neutral_);
+  spacing_base_ += std::clamp(dt / p_.spacing_baseline_tau_s, 0.0, 1.0) * (spacing - spacing_base_);
 }
 
 void Perception::hear(const SpeechCue& s) {

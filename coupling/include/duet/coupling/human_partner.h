@@ -36,10 +36,9 @@ struct PartnerParams {
   // Per-participant variation and ablations, applied on top of `follower`.
   double arm_stiffness_scale = 1;    ///< scales every trunk and arm stiffness and damping
   double reaction_time_scale = 1;    ///< scales every channel's reaction delay
-  /// Sensory channels in use (off: the ablations). Haptic is the hands' spacing, off by default:
-  /// with it, 2 of the protocol's 286 trials end in a follower fall (docs/follower.md); the
+  /// Sensory channels in use (off: the ablations). Haptic is the hands' spacing; the
   /// hand-force channel also needs follower.perception.force.enabled (off by default).
-  bool haptic = false, visual = true, audio = true;
+  bool haptic = true, visual = true, audio = true;
   /// Dance experience 1..5 sets the familiarity with the pattern, (level - 1) / 4 (the
   /// protocol's pattern knowledge); 0 leaves follower.perception.familiarity0.
   int dance_experience = 0;

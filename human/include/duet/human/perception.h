@@ -65,10 +65,12 @@ struct PerceptionParams {
   ChannelParams sway{true, 0.19, 0.02, 0.02, 0};            ///< m (robot base over its feet)
   ChannelParams feet{true, 0.19, 0.02, 0.02, 0.17};         ///< m (robot swing-foot travel)
   ChannelParams audio{true, 0.15, 0.02, 0, 0};              ///< after the sentence ends
-  double baseline_tau_s = 0.5;    ///< haptic changes are measured against this low-pass
+  double baseline_tau_s = 0.5;    ///< force and torso-yaw changes are measured against this low-pass
+  /// The hands' spacing is measured against its own low-pass, shorter: a slow drift of the
+  /// leader's hands is not felt as a cue (imposed movements are detected at larger
+  /// angles the slower they are, Hall & McCloskey 1983). docs/parameters.md.
+  double spacing_baseline_tau_s = 0.35;
   double haptic_hold_s = 0.1;     ///< a haptic change must last this long to be felt as a cue
-  bool ignore_releases = false;   ///< TEMP
-  double neutral_tau_s = 4.0;     ///< TEMP
   /// Nothing is detected before this time: the partners settle into the hold first (the
   /// robot's plan holds still for its first 1.6 s).
   double attend_after_s = 1.0;
@@ -136,7 +138,6 @@ class Perception {
   // signal is back below half of it (edge-triggered, with hysteresis).
   std::array<Eigen::Vector2d, 2> force_base_;
   double spacing_base_ = 0, spacing_above_since_ = 0;  ///< the hands' spacing along follower_left, m
-  double spacing_neutral_ = 0;  ///< its slow average: where the leader's hands rest, m
   bool armed_spacing_ = true;
   double yaw_base_ = 0;
   double force_above_since_ = 0;
