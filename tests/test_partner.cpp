@@ -147,7 +147,6 @@ TEST(Partner, HoldsStillAtTheControlPeriodAsAtAFinerStep) {
   EXPECT_GT(std::abs(robot_law.com_x - fine.com_x), 1e-4);
 }
 
-
 // The pelvis-tilt reflex in the coupled simulation: the standing follower is set rolling as
 // one piece about its left sole's outer edge (0.3 rad/s, its right foot lifting), as a
 // follower rolled on its stance sole in a protocol fall. With the reflex the ankles and hips
@@ -168,7 +167,7 @@ Roll rollAboutTheLeftSole(double tilt_gain) {
   SimTK::Vec3 edge = corners[0];
   for (const SimTK::Vec3& c : corners)
     if (c[1] < edge[1] - 1e-9 || (c[1] < edge[1] + 1e-9 && c[2] < edge[2])) edge = c;
-  const auto& root = w.sim.system().getMatterSubsystem().getMobilizedBody(h->root());
+  const auto& root = w.sim.matter().getMobilizedBody(h->root());
   const SimTK::Vec3 omega(0.3, 0, 0);  // rad/s about +x W: the top moves to the follower's left
   root.setUToFitVelocity(s, SimTK::SpatialVec(omega, omega % (root.getBodyOriginLocation(s) - edge)));
   Roll r;
