@@ -72,10 +72,15 @@ void FollowerRecorder::record(const human::FollowerEvent& fe) {
     e.box_step = fe.step + 1;
     e.confidence = fe.confidence;
     e.channel = fe.channel;
+    e.first_percept_t = fe.first_percept_t;
     if (e.kind == EventKind::Commit && !steps_.empty()) {
       steps_.back().pattern_step = fe.step;
       steps_.back().confidence = fe.confidence;
     }
+  }
+  if (e.kind == EventKind::Review) {
+    e.box_step = fe.step + 1;
+    e.confidence = fe.confidence;
   }
   r_.events.push_back(e);
 }
@@ -101,6 +106,8 @@ FollowerSample FollowerRecorder::calcSample(const coupling::HumanPartner& h, con
   row.feet_distance_m = d;
   row.com_ref = SimTK::Vec2(b.com.x(), b.com.y());
   row.zmp = SimTK::Vec2(b.zmp.x(), b.zmp.y());
+  row.dcm = SimTK::Vec2(b.dcm.x(), b.dcm.y());
+  row.dcm_ref = SimTK::Vec2(b.dcm_ref.x(), b.dcm_ref.y());
   return row;
 }
 

@@ -64,6 +64,10 @@ const Column<FollowerSample> kFollowerColumns[] = {
     {"human_com_ref_y", [](const FollowerSample& s) { return s.com_ref[1]; }},
     {"human_zmp_x", [](const FollowerSample& s) { return s.zmp[0]; }},
     {"human_zmp_y", [](const FollowerSample& s) { return s.zmp[1]; }},
+    {"human_dcm_x", [](const FollowerSample& s) { return s.dcm[0]; }},
+    {"human_dcm_y", [](const FollowerSample& s) { return s.dcm[1]; }},
+    {"human_dcm_ref_x", [](const FollowerSample& s) { return s.dcm_ref[0]; }},
+    {"human_dcm_ref_y", [](const FollowerSample& s) { return s.dcm_ref[1]; }},
 };
 
 template <class Record, std::size_t N>

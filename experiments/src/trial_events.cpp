@@ -1,5 +1,6 @@
 #include "duet/experiments/trial_events.h"
 
+#include <cmath>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
@@ -20,6 +21,7 @@ const char* toString(EventKind k) {
     case EventKind::Fall: return "fall";
     case EventKind::Decision: return "decision";
     case EventKind::Commit: return "commit";
+    case EventKind::Review: return "review";
   }
   return "?";
 }
@@ -30,6 +32,7 @@ EventKind toEventKind(human::FollowerEventKind k) {
     case human::FollowerEventKind::Commit: return EventKind::Commit;
     case human::FollowerEventKind::Liftoff: return EventKind::Liftoff;
     case human::FollowerEventKind::Landing: return EventKind::Landing;
+    case human::FollowerEventKind::Review: return EventKind::Review;
   }
   throw std::logic_error("unknown follower event kind");
 }
@@ -59,9 +62,11 @@ std::string formatHumanDetail(const TrialEvent& e) {
   std::ostringstream detail;
   detail << "foot=" << sideName(e.foot);
   if (e.kind == EventKind::Landing && e.box_step > 0) detail << " box_step=" << e.box_step;
-  if (e.kind == EventKind::Decision || e.kind == EventKind::Commit)
-    detail << " box_step=" << e.box_step << " confidence=" << std::setprecision(3) << e.confidence
-           << " channel=" << human::toString(e.channel);
+  if (e.kind == EventKind::Decision || e.kind == EventKind::Commit || e.kind == EventKind::Review)
+    detail << " box_step=" << e.box_step << " confidence=" << std::setprecision(3) << e.confidence;
+  if (e.kind == EventKind::Decision || e.kind == EventKind::Commit) detail << " channel=" << human::toString(e.channel);
+  if (e.kind == EventKind::Decision && std::isfinite(e.first_percept_t))
+    detail << " hesitation_s=" << std::setprecision(3) << e.t - e.first_percept_t;
   return detail.str();
 }
 

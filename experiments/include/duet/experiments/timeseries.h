@@ -37,6 +37,9 @@ struct FollowerSample {
   double arm_effort_Nm = 0;   ///< shoulder and elbow torque above gravity compensation (norm)
   double feet_distance_m = 0;  ///< least distance between a follower sole and a robot sole (0: overlap)
   SimTK::Vec2 com_ref{0, 0}, zmp{0, 0};  ///< its balance controller's COM reference and commanded ZMP, m
+  /// Its balance controller's divergent component of motion (capture point, Pratt et al. 2006)
+  /// as measured and as planned, m: the hands' pull moves the first away from the second.
+  SimTK::Vec2 dcm{0, 0}, dcm_ref{0, 0};
 };
 
 /// One row of timeseries.csv.

@@ -3,6 +3,7 @@
 // what, when, and the step, foot and hand it concerns. The `detail` text of events.csv is made
 // from a record only when the file is written (formatEventDetail); nothing parses it back.
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,7 @@ enum class EventKind {
   Fall,        ///< trunk tilt or pelvis/base height beyond the trial's limits
   Decision,    ///< human: the follower chose a step (it starts to move)
   Commit,      ///< human: the follower committed to the step it chose
+  Review,      ///< human: its belief in a step it took, once that step's evidence was in
 };
 
 /// One event. Fields that do not apply to a kind keep their "none" value.
@@ -32,7 +34,10 @@ struct TrialEvent {
   int box_step = 0;  ///< the box step's step 1..6 (cue; the follower's choice); 0: none
   int foot = -1;     ///< 0 left, 1 right (lift-off, landing, every follower event); -1: none
   int hand = -1;     ///< 0 left, 1 right (cue: the cueing hand; safety stop: the hand); -1: none
-  double confidence = 0;  ///< Decision, Commit: the posterior of the chosen step
+  /// Decision, Commit: the posterior of the chosen step; Review: of the step taken, afterwards.
+  double confidence = 0;
+  /// Decision: when the step's first percept reached the follower's decision, s (NaN: none).
+  double first_percept_t = std::numeric_limits<double>::quiet_NaN();
   /// Decision, Commit: the channel whose percept triggered the step.
   human::PerceptChannel channel = human::PerceptChannel::None;
   std::string text;       ///< Speech: the words spoken

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 
 #include <array>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -85,16 +86,22 @@ struct FollowerInput {
 };
 
 /// What a FollowerEvent reports: the follower chose a step (it starts to move), committed to
-/// it (its landing point is fixed), or lifted off or landed a foot.
-enum class FollowerEventKind { Decision, Commit, Liftoff, Landing };
+/// it (its landing point is fixed), lifted off or landed a foot, or looked back on a step it
+/// took once that step's evidence was in (Review: at the next step's commit, or at finish()).
+enum class FollowerEventKind { Decision, Commit, Liftoff, Landing, Review };
 
 struct FollowerEvent {
   double t = 0;
   FollowerEventKind kind = FollowerEventKind::Decision;
   int step = -1;        ///< pattern index chosen (Decision, Commit)
   int foot = -1;        ///< 0 left, 1 right
+  /// Decision, Commit: the posterior of the chosen step. Review: the posterior of the step it
+  /// took, with the evidence about that step that arrived after it committed.
   double confidence = 0;
   PerceptChannel channel = PerceptChannel::None;  ///< decision: the channel whose percept triggered the step
+  /// Decision: when the first percept of this step reached the decision, s (NaN: none); the
+  /// follower hesitated t - first_percept_t.
+  double first_percept_t = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct FollowerOutput {
