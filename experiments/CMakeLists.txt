@@ -13,6 +13,9 @@ add_library(duet_experiments
   src/trial_folder.cpp
   src/config.cpp
   src/metrics.cpp
+  src/metrics_channels.cpp
+  src/metrics_comfort.cpp
+  src/metrics_confidence.cpp
   src/signal_helpers.cpp
   src/sweep.cpp
   src/protocol.cpp

@@ -55,7 +55,8 @@ duet_test(test_upper_body_coupled LABEL sim)
 duet_test(test_partner LABEL sim)
 duet_test(test_contact_state LABEL sim)
 duet_test(test_trial LABEL sim CLI)
-duet_test(test_metrics LABEL sim)
+duet_test(test_metrics LABEL unit)
+duet_test(test_metrics_sim LABEL sim)
 duet_test(test_render_scene LABEL sim LIBS duet_render)
 
 # The executable end to end: bad input, the follower's model export, sweeps, the protocol,

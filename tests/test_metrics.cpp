@@ -1,14 +1,14 @@
-// Metrics on analytic signals (minimum-jerk movement, force pulses), and on short robot trials:
-// absent follower metrics stay absent, and the cue channels measure what the robot did.
+// Metrics on analytic signals (minimum-jerk movement, force pulses) and on hand-built trials
+// whose comfort terms and confidence have closed forms; no simulation (test_metrics_sim has the
+// coupled trials).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 #include "duet/experiments/config.h"
 #include "duet/experiments/metrics.h"
-#include "duet/experiments/sweep.h"
-
-#include "support/duet_test_support.h"
+#include "duet/robot/leading.h"
 
 namespace {
 
@@ -90,90 +90,299 @@ TEST(Metrics, DerivativeOfACubicIsExact) {
   for (int i = 5; i < 95; ++i) EXPECT_NEAR(j[std::size_t(i)], 6.0, 1e-6);
 }
 
-const std::shared_ptr<const duet::robot::RobotModel>& model() { return duet::test::reemc(); }
+// ---- the effort model's constant and the reaction time ----------------------------------------
 
-TrialMetrics trialMetrics(const std::string& signals, std::vector<std::pair<std::string, std::string>> extra = {}) {
-  extra.emplace_back("trial.duration_s", "6");
-  // The robot alone (the key exists once the follower model is in).
-  if (resolvedConfig(defaultTrialParams()).count("trial.partner")) extra.emplace_back("trial.partner", "none");
-  TrialParams p = buildTrialParams(signals, "", {}, extra);
+TEST(Metrics, TorqueRateCostFollowsFromVanDerZeeAndKuo) {
+  // 22 N m cyclic torque: 10.5 W at 0.5 Hz, 46.8 W at 2.5 Hz (van der Zee & Kuo 2021). With
+  // mean|tau| = 2A/pi = 14.0 N m and mean|dtau/dt| = 4Af = 44 and 220 N m/s: b = 36.3 / 176 =
+  // 0.206, a = (10.5 - 9.08) / 14.0 = 0.102, b/a = 2.03 s; the constant rounds it to 2.0 s.
+  const double c = calcTorqueRateCost(22, 0.5, 10.5, 2.5, 46.8);
+  EXPECT_NEAR(c, 2.026, 0.005);
+  EXPECT_NEAR(kTorqueRateCost_s, c, 0.05);  // the rounding: under 2 digits of the data's 3
+  EXPECT_NEAR(calcChoiceReactionTime(6), 0.2 + 0.15 * std::log2(7.0), 1e-15);
+  EXPECT_NEAR(calcChoiceReactionTime(6), 0.621, 1e-3);
+}
+
+// ---- a hand-built trial ----------------------------------------------------------------------
+
+constexpr double kRate = 100, kDt = 1 / kRate, kEnd = 6.0;
+// Three robot steps (left, right, left): lift-off 2.005, 3.005, 4.005 s (between samples, so
+// that no sample sits on a window's edge), landing 0.6 s later; the first cycle starts as long
+// before its lift-off as the second (0.4 s): the hold is [1.0, 1.605) s (from attend_after_s),
+// the stepping time [1.605, 4.605] s.
+constexpr double kLift[3] = {2.005, 3.005, 4.005}, kSwing = 0.6, kHoldEnd = 1.605, kSteppingEnd = 4.605;
+
+/// A trial with the follower whose every signal is given by the functions (time -> value).
+struct HandBuilt {
+  TrialResult r;
+  TrialParams p;
   RobotFrames frames;
-  recordFrames(p, frames);
-  const TrialResult r = runTrial(model(), p);
-  return computeMetrics(r, p, frames);
+  std::function<double(double)> force = [](double) { return 10.0; };      ///< |f| on each follower hand, N
+  std::function<double(double)> hand_x = [](double) { return 0.0; };      ///< follower hands' x, m
+  std::function<double(double)> effort = [](double) { return 2.0; };      ///< arm_effort_Nm
+  std::function<double(double)> dcm_error = [](double) { return 0.0; };   ///< |dcm - dcm_ref|, m
+  std::function<double(double)> robot_hand_y = [](double) { return 0.0; };
+  double review = 0.9, commit = 0.8, hesitation = 0.1;
+  bool reviews = true, missed_last = false;
+
+  void build() {
+    r = TrialResult{};
+    frames = RobotFrames{};
+    r.follower.present = true;
+    for (int i = 0; i <= int(std::lround(kEnd * kRate)); ++i) {
+      const double t = i * kDt;
+      Sample s;
+      s.robot.t = t;
+      s.robot.hand_B = {SimTK::Vec3(0.3, 0.2 + robot_hand_y(t), 0), SimTK::Vec3(0.3, -0.2, 0)};
+      FollowerSample f;
+      for (std::size_t h = 0; h < 2; ++h) {
+        f.hand_force_G[h] = SimTK::Vec3(force(t), 0, 0);
+        f.hand_G[h] = SimTK::Vec3(hand_x(t), h ? -0.2 : 0.2, 1.0);
+      }
+      f.arm_effort_Nm = effort(t);
+      f.dcm = SimTK::Vec2(dcm_error(t), 0);
+      f.dcm_ref = SimTK::Vec2(0, 0);
+      s.follower = f;
+      r.samples.push_back(s);
+      frames.t.push_back(t);
+      // The stepping foot's sole travels 0.2 m forward during each swing.
+      std::array<SimTK::Vec3, 2> sole{SimTK::Vec3(0, 0.075, 0), SimTK::Vec3(0, -0.075, 0)};
+      for (int k = 0; k < 3; ++k) {
+        const double done = std::clamp((t - kLift[k]) / kSwing, 0.0, 1.0);
+        sole[std::size_t(k % 2)][0] += 0.2 * done;
+      }
+      frames.sole_W.push_back(sole);
+      frames.hand_W.push_back({SimTK::Vec3(0.3, 0.2, 1), SimTK::Vec3(0.3, -0.2, 1)});
+      frames.R_WB.push_back(SimTK::Rotation());
+    }
+    auto event = [&](double t, Actor a, EventKind k, int step, int foot) {
+      TrialEvent e = makeEvent(t, a, k);
+      e.step = step, e.foot = foot;
+      return e;
+    };
+    for (int k = 0; k < 3; ++k) {
+      const int foot = k % 2;
+      r.events.push_back(event(kLift[k], Actor::Robot, EventKind::Liftoff, k + 1, foot));
+      r.events.push_back(event(kLift[k] + kSwing, Actor::Robot, EventKind::Landing, 0, foot));
+      if (missed_last && k == 2) continue;
+      // The follower decides 0.2 s after the robot's lift-off, with the other foot.
+      const double td = kLift[k] + 0.2;
+      TrialEvent d = event(td, Actor::Human, EventKind::Decision, 0, 1 - foot);
+      d.box_step = k + 1, d.confidence = 0.5, d.first_percept_t = td - hesitation;
+      TrialEvent c = event(td + 0.05, Actor::Human, EventKind::Commit, 0, 1 - foot);
+      c.box_step = k + 1, c.confidence = commit;
+      r.events.push_back(d);
+      r.events.push_back(c);
+      r.events.push_back(event(td + 0.1, Actor::Human, EventKind::Liftoff, 0, 1 - foot));
+      r.events.push_back(event(td + 0.1 + kSwing, Actor::Human, EventKind::Landing, 0, 1 - foot));
+      if (reviews) {
+        TrialEvent v = event(td + 1.0, Actor::Human, EventKind::Review, 0, 1 - foot);
+        v.box_step = k + 1, v.confidence = review;
+        r.events.push_back(v);
+      }
+      r.follower.lags_s.push_back(0.3);
+      r.follower.correct.push_back(1);
+    }
+    if (missed_last) r.follower.lags_s.push_back(std::nan("")), r.follower.correct.push_back(0);
+    std::stable_sort(r.events.begin(), r.events.end(), [](const TrialEvent& a, const TrialEvent& b) { return a.t < b.t; });
+    r.robot_steps = 3;
+    r.duration_s = kEnd;
+  }
+  TrialMetrics metrics() {
+    build();
+    return computeMetrics(r, p, frames);
+  }
+};
+
+bool inStepping(double t) { return t >= kHoldEnd && t <= kSteppingEnd; }
+
+TEST(Metrics, RelabellingTheSignalsChangesOnlyTheLabel) {
+  HandBuilt b;
+  b.robot_hand_y = [](double t) { return t > 1.7 && t < 2.0 ? 0.05 * (t - 1.7) / 0.3 : 0.0; };
+  b.force = [](double t) { return 10 + (inStepping(t) ? 3 * std::sin(5 * t) : 0); };
+  b.build();
+  b.p.leading = duet::robot::LeadingParams{};
+  nlohmann::json first;
+  for (const char* name : {"HW+SC", "NS", "SD", "TR"}) {
+    b.r.signals = name;
+    b.p.leading->signals = duet::robot::SignalSet::parse(name);
+    nlohmann::json j = toJson(computeMetrics(b.r, b.p, b.frames));
+    EXPECT_EQ(j.at("signals"), name);
+    j.erase("signals");
+    if (first.is_null()) first = j;
+    EXPECT_EQ(j, first) << name;
+  }
+  EXPECT_TRUE(first.at("comfort_proxy").is_number());
+  EXPECT_TRUE(first.at("confidence_proxy").is_number());
 }
 
-TEST(Metrics, RobotAloneHasNoFollowerMetricsAndNoForce) {
-  const TrialMetrics m = trialMetrics("HD");
+TEST(Metrics, ForceTermIsTheExcessOverTheFollowersOwnHold) {
+  // Hold 10 N, stepping 15 N: x = RMS((15 - 10) / 10) = 0.5 per hand, value 1/1.5.
+  HandBuilt b;
+  b.force = [](double t) { return inStepping(t) ? 15.0 : 10.0; };
+  const TrialMetrics m = b.metrics();
+  ASSERT_TRUE(m.comfort_terms);
+  const ComfortTerms& c = *m.comfort_terms;
+  EXPECT_DOUBLE_EQ(c.hold_force_N[0], 10.0);
+  EXPECT_NEAR(*c.force.x, 0.5, 1e-12);
+  EXPECT_NEAR(*c.force.value(), 2.0 / 3, 1e-12);
+  EXPECT_NEAR(c.stepping_rms_force_N[1], 15.0, 1e-12);
+  // Below the hold costs nothing: 5 N during the stepping gives x = 0.
+  b.force = [](double t) { return inStepping(t) ? 5.0 : 10.0; };
+  EXPECT_DOUBLE_EQ(*b.metrics().comfort_terms->force.x, 0.0);
+}
+
+TEST(Metrics, EffortTermCountsTorqueAndItsRate) {
+  // Hold: 2 N m, still: E_hold = 2. Stepping: 2 + A(1 - cos(2 pi f (t - t_hold))) over 3 s, f = 1 Hz
+  // (3 periods): mean|tau| = 2 + A, mean|dtau/dt| = 4 A f, E = 2 + A + 2.0 * 4 A f.
+  const double A = 0.5, f = 1.0;
+  HandBuilt b;
+  b.effort = [&](double t) { return inStepping(t) ? 2 + A * (1 - std::cos(2 * M_PI * f * (t - kHoldEnd))) : 2.0; };
+  const ComfortTerms c = *b.metrics().comfort_terms;
+  const double e_step = 2 + A + kTorqueRateCost_s * 4 * A * f;
+  EXPECT_NEAR(*c.effort_hold_Nm, 2.0, 1e-12);
+  // 301 samples of 3 periods plus the 10 Hz low-pass (gain 0.9999 at 1 Hz): 1%.
+  EXPECT_NEAR(*c.effort_stepping_Nm, e_step, 0.01 * e_step);
+  EXPECT_NEAR(*c.effort.x, (e_step - 2) / 2, 0.01 * e_step / 2);
+}
+
+TEST(Metrics, WorkTermIsThePositiveWorkPerStepOverTheHoldCarriedOneStep) {
+  // 10 N along +x on both hands; the hands move +0.1 m/s for 1 s of the stepping time and back
+  // for 1 s: positive work 2 hands x 10 N x 0.1 m = 2 J over 3 steps; the soles travel 0.2 m per
+  // step; x = (2/3) / (20 N x 0.2 m) = 1/6.
+  HandBuilt b;
+  b.hand_x = [](double t) { return 0.1 * std::clamp(t - 2.0, 0.0, 1.0) - 0.1 * std::clamp(t - 3.0, 0.0, 1.0); };
+  // (2.0 .. 4.0 s lies inside the stepping time.)
+  const ComfortTerms c = *b.metrics().comfort_terms;
+  EXPECT_NEAR(*c.positive_work_per_step_J, 2.0 / 3, 1e-9);
+  EXPECT_NEAR(*c.step_length_m, 0.2, 1e-12);
+  EXPECT_NEAR(*c.work.x, 1.0 / 6, 1e-9);
+}
+
+TEST(Metrics, BalanceTermIsTheCapturePointErrorOverTheAnkleStrategysReach) {
+  HandBuilt b;
+  b.dcm_error = [](double t) { return t > 3.0 && t < 3.2 ? 0.01 : 0.001; };
+  const ComfortTerms c = *b.metrics().comfort_terms;
+  EXPECT_NEAR(*c.max_dcm_error_m, 0.01, 1e-15);
+  EXPECT_NEAR(*c.balance.x, 0.5, 1e-12);  // 1 cm of the ankles' 2 cm
+  b.dcm_error = [](double) { return 0.0; };  // a result from before the columns existed
+  EXPECT_FALSE(b.metrics().comfort_terms->balance.x);
+}
+
+TEST(Metrics, TimingTermIsTheExcessImpulseInSwingOrBeforeDeciding) {
+  // An excess of 5 N on each hand for [2.35, 2.55) s: inside the follower's first swing
+  // (2.305 -> 2.905 s); 20 samples x 0.01 s x 2 hands x 5 N = 2 N s over 3 steps, over 20 N x 1 s.
+  HandBuilt b;
+  b.force = [](double t) { return t >= 2.35 - 1e-9 && t < 2.55 - 1e-9 ? 15.0 : 10.0; };
+  ComfortTerms c = *b.metrics().comfort_terms;
+  EXPECT_NEAR(*c.timing_impulse_per_step_Ns, 2.0 / 3, 1e-9);
+  EXPECT_NEAR(*c.timing.x, (2.0 / 3) / 20, 1e-9);
+  // The same pull while the follower stands, decided, and the robot is in double support
+  // ([2.95, 3.0) s: after its landing at 2.905, before the robot's 3.005 lift-off) is no conflict.
+  b.force = [](double t) { return t >= 2.95 - 1e-9 && t < 3.0 - 1e-9 ? 15.0 : 10.0; };
+  c = *b.metrics().comfort_terms;
+  EXPECT_NEAR(*c.timing_impulse_per_step_Ns, 0.0, 1e-12);
+  // Between the robot's lift-off (3.005) and the follower's decision (3.205) it is.
+  b.force = [](double t) { return t >= 3.05 - 1e-9 && t < 3.15 - 1e-9 ? 15.0 : 10.0; };
+  EXPECT_NEAR(*b.metrics().comfort_terms->timing_impulse_per_step_Ns, 10 * 0.01 * 2 * 5.0 / 3, 1e-9);
+}
+
+TEST(Metrics, SmoothnessTermIsTheDimensionlessJerkRatio) {
+  HandBuilt b;
+  b.hand_x = [](double t) { return 0.01 * std::sin(2 * M_PI * 1.3 * t) + 0.002 * std::sin(2 * M_PI * 7 * t); };
+  const TrialMetrics m = b.metrics();
+  ASSERT_TRUE(m.human_hand_ldlj);
+  const double x = std::max(0.0, std::exp(minimumJerkLdlj() - *m.human_hand_ldlj) - 1);
+  EXPECT_NEAR(*m.comfort_terms->smoothness.x, x, 1e-12);
+  EXPECT_GT(x, 0.0);  // a tremor is far from a minimum-jerk movement
+}
+
+TEST(Metrics, ComfortIsTheMeanOfTheTermsAndZeroWhenTheTrialBrokeDown) {
+  HandBuilt b;
+  b.force = [](double t) { return inStepping(t) ? 15.0 : 10.0; };
+  TrialMetrics m = b.metrics();
+  const ComfortTerms& c = *m.comfort_terms;
+  double sum = 0;
+  int n = 0;
+  for (const ComfortTerm* t : {&c.force, &c.smoothness, &c.effort, &c.work, &c.balance, &c.timing})
+    if (t->value()) sum += *t->value(), ++n;
+  ASSERT_GT(n, 0);
+  EXPECT_NEAR(*m.comfort_proxy, sum / n, 1e-12);
+  b.build();
+  b.r.follower.fell = true;
+  EXPECT_EQ(*computeMetrics(b.r, b.p, b.frames).comfort_proxy, 0.0);
+  b.build();
+  b.r.safety_stop = true;
+  EXPECT_EQ(*computeMetrics(b.r, b.p, b.frames).comfort_proxy, 0.0);
+}
+
+TEST(Metrics, ConfidenceIsTheReviewedPosteriorDiscountedByHesitation) {
+  const double rt = calcChoiceReactionTime(6);
+  HandBuilt b;  // review 0.9, commit 0.8, hesitation 0.1 s on every step
+  TrialMetrics m = b.metrics();
+  ASSERT_TRUE(m.confidence_proxy);
+  EXPECT_NEAR(*m.confidence_proxy, 0.9 * std::exp(-0.1 / rt), 1e-12);
+  const ConfidenceTerms& c = *m.confidence_terms;
+  EXPECT_EQ(c.steps, 3);
+  EXPECT_EQ(c.reviewed_steps, 3);
+  EXPECT_NEAR(*c.mean_review_posterior, 0.9, 1e-12);
+  EXPECT_NEAR(*c.mean_commit_posterior, 0.8, 1e-12);
+  EXPECT_NEAR(*c.mean_hesitation_s, 0.1, 1e-9);
+  EXPECT_EQ(c.corrected_steps, 0);
+  // Without reviews the commit posterior stands in.
+  b.reviews = false;
+  EXPECT_NEAR(*b.metrics().confidence_proxy, 0.8 * std::exp(-0.1 / rt), 1e-12);
+  // A missed step counts 0: the follower did not know what step to take in time.
+  b.reviews = true;
+  b.missed_last = true;
+  m = b.metrics();
+  EXPECT_NEAR(*m.confidence_proxy, 2 * 0.9 * std::exp(-0.1 / rt) / 3, 1e-12);
+  EXPECT_EQ(m.confidence_terms->missed_steps, 1);
+  // Longer deliberation, less certainty (Kiani, Corthell & Shadlen 2014).
+  b.missed_last = false;
+  b.hesitation = 0.5;
+  EXPECT_NEAR(*b.metrics().confidence_proxy, 0.9 * std::exp(-0.5 / rt), 1e-12);
+}
+
+TEST(Metrics, AChangedMindIsACorrectedStep) {
+  HandBuilt b;
+  b.build();
+  for (auto& e : b.r.events)
+    if (e.kind == EventKind::Decision && e.t < 2.5) e.box_step = 4;  // step 1's  // chose 4, committed to 1
+  const TrialMetrics m = computeMetrics(b.r, b.p, b.frames);
+  EXPECT_EQ(m.confidence_terms->corrected_steps, 1);
+}
+
+TEST(Metrics, WithoutTheFollowerItsMetricsAreNull) {
+  HandBuilt b;
+  b.build();
+  b.r.follower = FollowerFigures{};
+  for (auto& s : b.r.samples) s.follower.reset();
+  const TrialMetrics m = computeMetrics(b.r, b.p, b.frames);
   EXPECT_EQ(m.partner, "none");
-  EXPECT_FALSE(m.work_on_human_J);
-  EXPECT_FALSE(m.human_hand_ldlj);
-  EXPECT_FALSE(m.human_arm_effort_Nm);
-  EXPECT_FALSE(m.follower_wrong_steps);
-  EXPECT_FALSE(m.min_feet_distance_m);
-  EXPECT_FALSE(m.haptic_force.present);  // no partner: no resting force to compare with
-  EXPECT_EQ(m.peak_force_N, 0.0);        // nothing touches the hands
-  EXPECT_EQ(m.iso_margin_quasi_static_N, 140.0);
-  EXPECT_TRUE(m.robot_hand_ldlj);
-  EXPECT_TRUE(toJson(m)["work_on_human_J"].is_null());  // absent, not 0
+  EXPECT_FALSE(m.comfort_proxy);
+  EXPECT_FALSE(m.confidence_proxy);
+  const nlohmann::json j = toJson(m);
+  EXPECT_TRUE(j.at("comfort_proxy").is_null());
+  EXPECT_TRUE(j.at("confidence_proxy").is_null());
+  EXPECT_TRUE(j.at("comfort_terms").at("force").at("x").is_null());
+  EXPECT_TRUE(j.at("confidence_terms").at("steps").is_null());
+  EXPECT_TRUE(j.at("work_on_human_J").is_null());
 }
 
-TEST(Metrics, HandDisplacementCueIsMeasuredAlongTheStep) {
-  const TrialMetrics m = trialMetrics("HD");
+TEST(Metrics, TheRobotHandChannelIsMeasuredFromTheCueOnset) {
+  // The left hand moves 5 cm along +y (step 1 of the box step is not lateral: agreement is
+  // whatever cos gives) within step 1's window [1.605, 2.005]; crossing 1 cm at 1.76 s.
+  HandBuilt b;
+  b.robot_hand_y = [](double t) { return 0.05 * std::clamp((t - 1.7) / 0.3, 0.0, 1.0); };
+  const TrialMetrics m = b.metrics();
   ASSERT_TRUE(m.haptic_displacement.present);
-  ASSERT_GE(m.cued_steps, 2);  // 6 s of stepping with 0.5 s cue pauses
-  // Per step the cue displaces the hand delta_d per non-zero component (box_step.md): 0.05 m on
-  // straight steps, 0.0707 m on diagonals. Mean over steps 1..k lies between; within 5 mm as the
-  // trial tests allow for tracking.
-  EXPECT_GT(m.haptic_displacement.magnitude, 0.045);
-  EXPECT_LT(m.haptic_displacement.magnitude, 0.0707 + 0.005);
-  EXPECT_GT(m.haptic_displacement.agreement, 0.98);  // cos of a few degrees
-  // Sequential order: the cue runs cue_motion_s (0.5 s) before the lift-off, within a tick or two
-  // of contact detection (20 ms).
-  ASSERT_TRUE(m.cue_lead_time_s);
-  EXPECT_NEAR(*m.cue_lead_time_s, 0.5, 0.03);
-  EXPECT_FALSE(m.visual_torso.present);
-  EXPECT_FALSE(m.audio.present);
-}
-
-TEST(Metrics, NoSignalHasNoCueAndNoLegibility) {
-  const TrialMetrics m = trialMetrics("NS");
-  EXPECT_EQ(m.cued_steps, 0);
-  EXPECT_FALSE(m.cue_lead_time_s);
-  EXPECT_EQ(m.confidence_proxy, 0.0);
-}
-
-TEST(Metrics, ConfidenceGrowsWithSalience) {
-  // The proxy's monotonicity on a synthetic channel: a larger displacement is more legible, a
-  // larger threshold less, speech describing the step is certain.
-  Perception who;
-  const double threshold = who.hand_displacement_threshold_m;
-  TrialMetrics m;
-  m.haptic_displacement = {true, 0.5 * threshold, 1.0, 0.5};
-  const double small = calcConfidenceProxy(m, who);
-  m.haptic_displacement.magnitude = 2 * threshold;
-  const double large = calcConfidenceProxy(m, who);
-  EXPECT_LT(small, large);
-  // At the threshold the Weibull gives 1/2, times the timing factor 0.5 / 0.621.
-  m.haptic_displacement.magnitude = threshold;
-  EXPECT_NEAR(calcConfidenceProxy(m, who), 0.5 * 0.5 / who.choiceReactionS(), 1e-12);
-  TrialMetrics audio;
-  audio.audio = {true, 1, 1, 1.0};
-  audio.audio_describes_step = true;
-  EXPECT_DOUBLE_EQ(calcConfidenceProxy(audio, who), 1.0);
-  audio.audio_describes_step = false;  // SC: only as good as the follower's knowledge of the pattern
-  EXPECT_DOUBLE_EQ(calcConfidenceProxy(audio, who), who.pattern_knowledge);
-}
-
-TEST(Metrics, ComfortFallsWithForceTowardTheIsoLimit) {
-  TrialMetrics m;
-  m.robot_hand_ldlj = minimumJerkLdlj();  // smoothness term 1
-  EXPECT_DOUBLE_EQ(calcComfortProxy(m), 1.0);
-  m.sustained_force_N = 70;  // half the 140 N quasi-static hand limit
-  m.peak_force_N = 70;
-  EXPECT_DOUBLE_EQ(calcComfortProxy(m), (0.5 + 1 + 1) / 3);
-  m.safety_stop = true;
-  EXPECT_DOUBLE_EQ(calcComfortProxy(m), (0.5 + 1 + 0) / 3);
+  // Step 1: 5 cm; steps 2 (right hand) and 3 (left, already there): 0. Mean 5/3 cm.
+  EXPECT_NEAR(m.haptic_displacement.magnitude, 0.05 / 3, 1e-9);
+  EXPECT_EQ(m.haptic_displacement.detected_steps, 1);
+  EXPECT_NEAR(*m.haptic_displacement.lead_s, 2.005 - 1.76, 0.0101);  // to the sample
+  EXPECT_EQ(m.audio.detected_steps, 0);
+  EXPECT_FALSE(m.audio.lead_s);
 }
 
 }  // namespace

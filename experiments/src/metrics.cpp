@@ -1,13 +1,15 @@
+// computeMetrics: the trial's robot steps and hold, hand interaction, smoothness, the follower's
+// figures, and the JSON. The channels, comfort and confidence are in metrics_*.cpp.
 #include "duet/experiments/metrics.h"
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 
 #include "duet/io.h"
 #include "duet/robot/footsteps.h"
 #include "duet/robot/robot.h"
+#include "metrics_internal.h"
 
 namespace duet::experiments {
 
@@ -16,7 +18,6 @@ namespace {
 constexpr double kIsoHandQuasiStaticN = 140;  // ISO/TS 15066 Annex A, hand/finger
 constexpr double kIsoHandTransientN = 280;
 constexpr double kIsoTransientWindowS = 0.5;  // transient contact lasts <= 0.5 s
-constexpr double kSmoothingCutoffHz = 10;     // voluntary arm movement content < 10 Hz
 
 double square(double x) { return x * x; }
 
@@ -41,63 +42,13 @@ void recordFrames(TrialParams& p, RobotFrames& out) {
   };
 }
 
-double Perception::choiceReactionS() const {
-  return simple_reaction_s + reaction_s_per_bit * std::log2(double(alternatives) + 1);
-}
+// ---- the trial's steps and hold -------------------------------------------------------------
 
-// ---- trial metrics ------------------------------------------------------------------------------
+namespace detail {
 
-namespace {
-
-/// One step of an actor: its foot, first lift-off and the landing of that foot after it.
-struct StepWindow {
-  int step = 0;
-  int foot = -1;  ///< 0 left, 1 right
-  double liftoff = 0, landing = std::numeric_limits<double>::quiet_NaN();
-};
-
-/// The first landing of `foot` by `actor` after t, or NaN.
-double findLanding(const std::vector<TrialEvent>& events, Actor actor, int foot, double t) {
-  for (const auto& e : events)
-    if (e.actor == actor && e.kind == EventKind::Landing && e.t > t && e.foot == foot) return e.t;
-  return std::numeric_limits<double>::quiet_NaN();
-}
-
-/// The actor's numbered steps (events with a plan step): first lift-off and that foot's next
-/// landing, in step order; steps that never landed are left out.
-std::vector<StepWindow> findStepWindows(const std::vector<TrialEvent>& events, Actor actor) {
-  std::vector<StepWindow> steps;
-  for (const auto& e : events) {
-    if (e.actor != actor) continue;
-    const int n = e.step;
-    if (e.kind == EventKind::Liftoff && n > 0 &&
-        std::none_of(steps.begin(), steps.end(), [n](const StepWindow& s) { return s.step == n; }))
-      steps.push_back({n, e.foot, e.t});
-  }
-  for (auto& s : steps) s.landing = findLanding(events, actor, s.foot, s.liftoff);
-  steps.erase(std::remove_if(steps.begin(), steps.end(), [](const StepWindow& s) { return std::isnan(s.landing); }),
-              steps.end());
-  std::sort(steps.begin(), steps.end(), [](const StepWindow& a, const StepWindow& b) { return a.step < b.step; });
-  return steps;
-}
-
-/// The follower's steps when its events carry no step number: the first lift-off (and that
-/// foot's next landing) within each robot step's cycle, from the previous robot landing (the
-/// cue's earliest onset) to the next robot lift-off.
-std::vector<StepWindow> matchStepsToRobot(const std::vector<TrialEvent>& events, const std::vector<StepWindow>& robot) {
-  std::vector<StepWindow> out;
-  for (std::size_t k = 0; k < robot.size(); ++k) {
-    const double from = k ? robot[k - 1].landing : 0.0;
-    const double to = k + 1 < robot.size() ? robot[k + 1].liftoff : std::numeric_limits<double>::infinity();
-    for (const auto& e : events)
-      if (e.actor == Actor::Human && e.kind == EventKind::Liftoff && e.t >= from && e.t < to) {
-        StepWindow w{robot[k].step, e.foot, e.t};
-        w.landing = findLanding(events, Actor::Human, w.foot, e.t);
-        if (!std::isnan(w.landing)) out.push_back(w);
-        break;
-      }
-  }
-  return out;
+std::size_t indexAt(const std::vector<double>& t, double time) {
+  const auto it = std::lower_bound(t.begin(), t.end(), time - 1e-9);
+  return std::min<std::size_t>(std::size_t(it - t.begin()), t.empty() ? 0 : t.size() - 1);
 }
 
 double rms(const std::vector<double>& v) {
@@ -107,41 +58,130 @@ double rms(const std::vector<double>& v) {
   return std::sqrt(s / double(v.size()));
 }
 
+namespace {
+
+/// The first landing of `foot` by `actor` after t, or NaN.
+double findLanding(const std::vector<TrialEvent>& events, Actor actor, int foot, double t) {
+  for (const auto& e : events)
+    if (e.actor == actor && e.kind == EventKind::Landing && e.t > t && e.foot == foot) return e.t;
+  return kNaN;
+}
+
+/// The stepping foot's sole travel between lift-off and landing, from the frames (m).
+double measureStepLength(const RobotFrames& f, const RobotStep& s) {
+  if (f.t.empty() || std::isnan(s.landing)) return kNaN;
+  const std::size_t a = indexAt(f.t, s.liftoff), b = indexAt(f.t, s.landing);
+  const SimTK::Vec3 d = f.sole_W[b][std::size_t(s.foot)] - f.sole_W[a][std::size_t(s.foot)];
+  return std::hypot(d[0], d[1]);
+}
+
+/// The robot's steps that lifted off (events), with their plan and cue onset from the schedule
+/// or, without one, the previous landing as the cycle's start.
+std::vector<RobotStep> findRobotSteps(const TrialResult& r, const RobotFrames& frames, double hold_start) {
+  std::vector<RobotStep> steps;
+  for (const auto& e : r.events) {
+    if (e.actor != Actor::Robot || e.kind != EventKind::Liftoff || e.step <= 0) continue;
+    if (std::any_of(steps.begin(), steps.end(), [&](const RobotStep& s) { return s.step == e.step; })) continue;
+    RobotStep s;
+    s.step = e.step;
+    s.foot = e.foot == 1 ? 1 : 0;
+    s.liftoff = e.t;
+    s.landing = findLanding(r.events, Actor::Robot, s.foot, e.t);
+    s.box_step = (e.step - 1) % 6 + 1;
+    s.onset = steps.empty() ? hold_start : steps.back().landing;
+    if (std::isnan(s.onset)) s.onset = steps.back().liftoff;
+    s.begun = s.onset;
+    if (r.schedule && std::size_t(e.step) <= r.schedule->plan.steps().size()) {
+      const robot::PlannedStep& ps = r.schedule->plan.steps()[std::size_t(e.step - 1)];
+      if (ps.box_step > 0) s.box_step = ps.box_step;
+      s.length_m = (ps.to.p - ps.from.p).norm();
+      s.onset = ps.t_start;
+      for (const auto& c : r.schedule->cues)
+        if (c.step_index == ps.index) s.onset = c.cue_onset_s;
+      s.begun = std::min(ps.t_start, s.onset);
+    } else {
+      s.length_m = measureStepLength(frames, s);
+    }
+    s.onset = std::min(s.onset, s.liftoff);
+    const auto& row = robot::boxStepTable()[std::size_t(s.box_step - 1)];
+    s.dir = Eigen::Vector2d(row.dir_x, row.dir_y).normalized();
+    steps.push_back(s);
+  }
+  std::sort(steps.begin(), steps.end(), [](const RobotStep& a, const RobotStep& b) { return a.step < b.step; });
+  // Without a schedule the first cycle has no previous landing: it starts as long before its
+  // lift-off as the second one does after the first landing.
+  if (!r.schedule && steps.size() >= 2 && std::isfinite(steps[0].landing)) {
+    const double gap = steps[1].liftoff - steps[0].landing;
+    steps[0].onset = steps[0].begun = std::clamp(steps[0].liftoff - gap, hold_start, steps[0].liftoff);
+  }
+  return steps;
+}
+
+}  // namespace
+
+MetricsInput makeMetricsInput(const TrialResult& r, const TrialParams& p, const RobotFrames& frames) {
+  MetricsInput in{r, frames, p.sample_rate_hz, {}, {}, {}, 1.0, 0, 0};
+  in.t = column(r.samples, [](const Sample& s) { return s.robot.t; });
+  for (std::size_t h = 0; h < 2; ++h)
+    in.f_norm[h] = column(r.samples, [h](const Sample& s) {
+      const SimTK::Vec3& f = s.robot.wrist_force_B[h];
+      return std::sqrt(square(f[0]) + square(f[1]) + square(f[2]));
+    });
+  // The partners settle into the hold first: the follower attends from attend_after_s.
+  in.hold_start = p.partner.follower.perception.attend_after_s;
+  in.robot_steps = findRobotSteps(r, frames, in.hold_start);
+  const double t_last = in.t.empty() ? r.duration_s : in.t.back();
+  in.hold_end = in.robot_steps.empty() ? t_last : in.robot_steps.front().onset;
+  in.stepping_end = t_last;
+  if (!in.robot_steps.empty()) {
+    double last = in.robot_steps.back().landing;
+    if (std::isnan(last)) last = t_last;
+    in.stepping_end = std::min(t_last, last);
+  }
+  return in;
+}
+
+}  // namespace detail
+
+// ---- hand interaction, smoothness, the follower's figures -----------------------------------
+
+namespace {
+
+using detail::indexAt;
+using detail::MetricsInput;
+using detail::RobotStep;
+
 double maxOf(const std::vector<double>& v) { return v.empty() ? 0 : *std::max_element(v.begin(), v.end()); }
 
-std::size_t indexAt(const std::vector<double>& t, double time) {
-  const auto it = std::lower_bound(t.begin(), t.end(), time - 1e-9);
-  return std::min<std::size_t>(std::size_t(it - t.begin()), t.empty() ? 0 : t.size() - 1);
-}
+/// A window [from, to] of the stepping time (s).
+struct Window {
+  double from = 0, to = 0;
+};
 
 using Path = std::vector<std::array<double, 3>>;
 
-/// Jerk RMS and the mean LDLJ over step windows of 3-D paths (one per hand).
+/// Jerk RMS over [t0, t1] and the mean LDLJ over the windows of 3-D paths (one per hand).
 void calcSmoothness(const std::vector<double>& t, const std::array<Path, 2>& paths, double rate,
-                    const std::vector<StepWindow>& steps, double& jerk_rms, std::optional<double>& ldlj) {
+                    const std::vector<Window>& windows, double& jerk_rms, std::optional<double>& ldlj) {
   const double dt = 1 / rate;
-  double sum_sq = 0;
+  double sum_sq = 0, ldlj_sum = 0;
   long count = 0;
-  double ldlj_sum = 0;
   int ldlj_n = 0;
-  const double t0 = steps.empty() ? 0 : steps.front().liftoff, t1 = steps.empty() ? 0 : steps.back().landing;
+  const double t0 = windows.empty() ? 0 : windows.front().from, t1 = windows.empty() ? 0 : windows.back().to;
   for (const auto& path : paths) {
     std::array<std::vector<double>, 3> jerk;
     Path smooth(path.size());
     for (std::size_t c = 0; c < 3; ++c) {
       std::vector<double> x(path.size());
       for (std::size_t i = 0; i < path.size(); ++i) x[i] = path[i][c];
-      x = lowPassZeroPhase(x, rate, kSmoothingCutoffHz);
+      x = lowPassZeroPhase(x, rate, detail::kSmoothingCutoffHz);
       for (std::size_t i = 0; i < path.size(); ++i) smooth[i][c] = x[i];
       jerk[c] = derivative(x, dt, 3);
     }
     for (std::size_t i = 0; i < t.size(); ++i)
-      if (t[i] >= t0 && t[i] <= t1) {
-        sum_sq += square(jerk[0][i]) + square(jerk[1][i]) + square(jerk[2][i]);
-        ++count;
-      }
-    for (const auto& s : steps) {
-      const std::size_t a = indexAt(t, s.liftoff), b = indexAt(t, s.landing);
+      if (t[i] >= t0 && t[i] <= t1) sum_sq += square(jerk[0][i]) + square(jerk[1][i]) + square(jerk[2][i]), ++count;
+    for (const auto& w : windows) {
+      const std::size_t a = indexAt(t, w.from), b = indexAt(t, w.to);
       if (b <= a) continue;
       const auto v = logDimensionlessJerk({smooth.begin() + long(a), smooth.begin() + long(b) + 1}, dt);
       if (v) ldlj_sum += *v, ++ldlj_n;
@@ -151,23 +191,12 @@ void calcSmoothness(const std::vector<double>& t, const std::array<Path, 2>& pat
   if (ldlj_n) ldlj = ldlj_sum / ldlj_n;
 }
 
-/// A robot step with a cue: its cue and speech onsets (-1: none), lift-off and landing.
-struct Cued {
-  int step = 0, box_step = 1, hand = 0;  ///< hand/foot side: 0 left, 1 right
-  double onset = 0, speech = -1, liftoff = 0, landing = 0;
-};
-
-/// What computeMetrics' steps share: the trial, its sample times and force magnitudes.
-struct MetricsInput {
-  const TrialResult& r;
-  const RobotFrames& frames;
-  robot::SignalSet signals;
-  double rate = 100;
-  std::vector<double> t;
-  std::array<std::vector<double>, 2> f_norm;  ///< |wrist F/T force| per hand, per sample
-  std::vector<StepWindow> robot_steps;
-  double first_liftoff = 0;
-};
+std::vector<Window> landedSteps(const std::vector<RobotStep>& steps) {
+  std::vector<Window> w;
+  for (const auto& s : steps)
+    if (!std::isnan(s.landing)) w.push_back({s.liftoff, s.landing});
+  return w;
+}
 
 /// Hand interaction: what the partner exerts at each wrist F/T, base frame.
 void addHandInteraction(const MetricsInput& in, TrialMetrics& m) {
@@ -184,9 +213,9 @@ void addHandInteraction(const MetricsInput& in, TrialMetrics& m) {
     hi.rms_force_N = in.r.hand[h].rms_force_N;
     hi.peak_force_rate_N_per_s = in.r.hand[h].peak_force_rate_N_per_s;
     hi.peak_horizontal_N = maxOf(horizontal);
-    hi.rms_horizontal_N = rms(horizontal);
+    hi.rms_horizontal_N = detail::rms(horizontal);
     hi.peak_vertical_N = maxOf(vertical);
-    hi.rms_vertical_N = rms(vertical);
+    hi.rms_vertical_N = detail::rms(vertical);
     hi.sustained_force_N = sustainedForce(in.f_norm[h], dt, kIsoTransientWindowS);
     m.peak_force_N = std::max(m.peak_force_N, hi.peak_force_N);
     m.sustained_force_N = std::max(m.sustained_force_N, hi.sustained_force_N);
@@ -201,11 +230,11 @@ void addRobotSmoothness(const MetricsInput& in, TrialMetrics& m) {
   std::array<Path, 2> paths;
   for (const auto& hw : in.frames.hand_W)
     for (std::size_t h = 0; h < 2; ++h) paths[h].push_back({hw[h][0], hw[h][1], hw[h][2]});
-  calcSmoothness(in.frames.t, paths, in.rate, in.robot_steps, m.robot_hand_jerk_rms_m_s3, m.robot_hand_ldlj);
+  calcSmoothness(in.frames.t, paths, in.rate, landedSteps(in.robot_steps), m.robot_hand_jerk_rms_m_s3, m.robot_hand_ldlj);
 }
 
 /// Work by the robot on the human: the force the robot's hand exerts (minus the F/T's
-/// external force) times the hand's world velocity.
+/// external force) times the hand's world displacement.
 double calcWorkOnHuman(const MetricsInput& in) {
   double work = 0;
   for (std::size_t h = 0; h < 2; ++h)
@@ -218,16 +247,42 @@ double calcWorkOnHuman(const MetricsInput& in) {
   return work;
 }
 
-/// Follower timing and wrong steps: step n of the follower should land with the robot's step n,
-/// on the other foot.
-void addFollowerTiming(const MetricsInput& in, const std::vector<StepWindow>& human_steps, TrialMetrics& m) {
-  if (in.robot_steps.empty()) return;
+/// The follower's steps against the robot's: the first follower lift-off (and that foot's next
+/// landing) within each robot step's cycle, from the previous robot landing to the next lift-off.
+struct FollowerWindow {
+  int robot_index = 0, foot = -1;
+  double liftoff = 0, landing = detail::kNaN;
+};
+std::vector<FollowerWindow> matchFollowerWindows(const std::vector<TrialEvent>& events,
+                                                 const std::vector<RobotStep>& robot) {
+  std::vector<FollowerWindow> out;
+  for (std::size_t k = 0; k < robot.size(); ++k) {
+    const double from = k ? robot[k - 1].landing : 0.0;
+    const double to = k + 1 < robot.size() ? robot[k + 1].liftoff : std::numeric_limits<double>::infinity();
+    for (const auto& e : events)
+      if (e.actor == Actor::Human && e.kind == EventKind::Liftoff && e.t >= from && e.t < to) {
+        FollowerWindow w{int(k), e.foot, e.t, detail::kNaN};
+        for (const auto& l : events)
+          if (l.actor == Actor::Human && l.kind == EventKind::Landing && l.t > e.t && l.foot == e.foot) {
+            w.landing = l.t;
+            break;
+          }
+        if (!std::isnan(w.landing)) out.push_back(w);
+        break;
+      }
+  }
+  return out;
+}
+
+/// Timing error and wrong steps: the follower should land with the robot, on the other foot.
+void addFollowerTiming(const MetricsInput& in, const std::vector<FollowerWindow>& human, TrialMetrics& m) {
   double err = 0;
   int n_err = 0, wrong = 0;
-  for (const auto& rs : in.robot_steps) {
-    const auto it = std::find_if(human_steps.begin(), human_steps.end(),
-                                 [&](const StepWindow& hs) { return hs.step == rs.step; });
-    if (it == human_steps.end() || it->foot == rs.foot) {
+  for (std::size_t k = 0; k < in.robot_steps.size(); ++k) {
+    const RobotStep& rs = in.robot_steps[k];
+    if (std::isnan(rs.landing)) continue;
+    const auto it = std::find_if(human.begin(), human.end(), [&](const FollowerWindow& w) { return w.robot_index == int(k); });
+    if (it == human.end() || it->foot == rs.foot) {
       ++wrong;
       continue;
     }
@@ -239,247 +294,112 @@ void addFollowerTiming(const MetricsInput& in, const std::vector<StepWindow>& hu
 
 /// The follower's hands, effort, the work on it, its steps' timing and the feet distance.
 void addFollower(const MetricsInput& in, TrialMetrics& m) {
-  auto human_steps = findStepWindows(in.r.events, Actor::Human);
-  if (human_steps.empty()) human_steps = matchStepsToRobot(in.r.events, in.robot_steps);
+  const auto human = matchFollowerWindows(in.r.events, in.robot_steps);
+  std::vector<Window> windows;
+  for (const auto& w : human) windows.push_back({w.liftoff, w.landing});
+  if (windows.empty()) windows = landedSteps(in.robot_steps);
   std::array<Path, 2> paths;
   std::vector<double> effort, feet;
   for (std::size_t i = 0; i < in.r.samples.size(); ++i) {
     const FollowerSample& f = in.r.samples[i].follower.value();
     for (std::size_t h = 0; h < 2; ++h) paths[h].push_back({f.hand_G[h][0], f.hand_G[h][1], f.hand_G[h][2]});
-    // The effort above gravity compensation over the stepping time, no baseline.
-    if (in.t[i] >= in.first_liftoff) effort.push_back(f.arm_effort_Nm);
+    if (in.t[i] >= in.hold_end && in.t[i] <= in.stepping_end) effort.push_back(f.arm_effort_Nm);
     feet.push_back(f.feet_distance_m);
   }
   double jerk = 0;
-  calcSmoothness(in.t, paths, in.rate, human_steps.empty() ? in.robot_steps : human_steps, jerk, m.human_hand_ldlj);
+  calcSmoothness(in.t, paths, in.rate, windows, jerk, m.human_hand_ldlj);
   m.human_hand_jerk_rms_m_s3 = jerk;
-  m.human_arm_effort_Nm = rms(effort);
+  m.human_arm_effort_Nm = detail::rms(effort);
   m.work_on_human_J = calcWorkOnHuman(in);
-  addFollowerTiming(in, human_steps, m);
+  addFollowerTiming(in, human, m);
   m.min_feet_distance_m = feet.empty() ? 0.0 : *std::min_element(feet.begin(), feet.end());
 }
 
-/// Per robot step, its cue (upper body) and speech onsets; steps with neither are left out.
-std::vector<Cued> findCuedSteps(const MetricsInput& in) {
-  std::vector<Cued> cued;
-  for (const auto& s : in.robot_steps) {
-    Cued c;
-    c.step = s.step;
-    c.box_step = (s.step - 1) % 6 + 1;
-    c.hand = s.foot == 1 ? 1 : 0;
-    c.liftoff = s.liftoff;
-    c.landing = s.landing;
-    c.onset = -1;
-    const double previous = cued.empty() ? -1 : cued.back().liftoff;
-    for (const auto& e : in.r.events) {
-      if (e.actor != Actor::Robot || e.t > s.liftoff) continue;
-      if (e.kind == EventKind::Cue && e.step == s.step) {
-        c.onset = e.t;
-        c.box_step = e.box_step;
-      }
-      if (e.kind == EventKind::Speech && e.t > previous) c.speech = e.t;
-    }
-    if (c.onset < 0 && c.speech < 0) continue;
-    cued.push_back(c);
-  }
-  return cued;
-}
-
-/// The largest excursions from the cue's onset to the step's landing, on the cueing side.
-struct CueExcursion {
-  Eigen::Vector2d hand = Eigen::Vector2d::Zero();   ///< hand displacement, base x-y, m
-  Eigen::Vector2d force = Eigen::Vector2d::Zero();  ///< robot on human, base x-y, N
-  double force_norm = 0;                            ///< 3-D change of the wrist force, N
-  double torso_yaw = 0;                             ///< rad
-};
-
-CueExcursion findCueExcursion(const MetricsInput& in, const Cued& c) {
-  CueExcursion x;
-  if (in.t.empty()) return x;
-  const std::size_t h = std::size_t(c.hand);
-  const std::size_t a = indexAt(in.t, c.onset), b = indexAt(in.t, c.landing);
-  const RobotSample& s0 = in.r.samples[a].robot;
-  for (std::size_t i = a; i <= b && i < in.t.size(); ++i) {
-    const RobotSample& s = in.r.samples[i].robot;
-    const Eigen::Vector2d d(s.hand_B[h][0] - s0.hand_B[h][0], s.hand_B[h][1] - s0.hand_B[h][1]);
-    if (d.norm() > x.hand.norm()) x.hand = d;
-    const Eigen::Vector3d df(s.wrist_force_B[h][0] - s0.wrist_force_B[h][0], s.wrist_force_B[h][1] - s0.wrist_force_B[h][1],
-                             s.wrist_force_B[h][2] - s0.wrist_force_B[h][2]);
-    if (df.norm() > x.force_norm) x.force_norm = df.norm(), x.force = -df.head<2>();  // robot on human
-    const double dyaw = s.torso_yaw - s0.torso_yaw;
-    if (std::abs(dyaw) > std::abs(x.torso_yaw)) x.torso_yaw = dyaw;
-  }
-  return x;
-}
-
-/// Resting force on each hand: its mean over the start hold (the partner's hands resting on it).
-std::array<double, 2> calcRestForce(const MetricsInput& in, const std::vector<Cued>& cued) {
-  std::array<double, 2> rest_force{0, 0};
-  for (std::size_t h = 0; h < 2; ++h) {
-    long n = 0;
-    for (std::size_t i = 0; i < in.t.size(); ++i)
-      if (in.t[i] < in.first_liftoff && (cued.empty() || in.t[i] < cued.front().onset))
-        rest_force[h] += in.f_norm[h][i], ++n;
-    if (n) rest_force[h] /= double(n);
-  }
-  return rest_force;
-}
-
-void averageChannel(CueChannel& ch, int n) {
-  ch.present = n > 0;
-  if (n) ch.magnitude /= n, ch.agreement /= n, ch.lead_s /= n;
-}
-
-/// Legibility: per cued step the channels' magnitude, agreement with the step and lead.
-void addLegibility(const MetricsInput& in, bool human, TrialMetrics& m) {
-  const std::vector<Cued> cued = findCuedSteps(in);
-  m.cued_steps = int(cued.size());
-  if (!cued.empty()) {
-    double lead = 0;
-    for (const auto& c : cued) {
-      const double first = c.onset >= 0 && c.speech >= 0 ? std::min(c.onset, c.speech) : std::max(c.onset, c.speech);
-      lead += c.liftoff - first;
-    }
-    m.cue_lead_time_s = lead / double(cued.size());
-  }
-  const auto& table = robot::boxStepTable();
-  // A cue below 0.1 mm / 0.1 mrad (a hundredth of any threshold) has no direction to speak of.
-  auto agreement = [](const Eigen::Vector2d& cue, const Eigen::Vector2d& step) {
-    return cue.norm() > 1e-4 ? std::max(0.0, cue.normalized().dot(step)) : 0.0;
-  };
-  const bool haptic = in.signals.has(robot::SignalSet::HW) || in.signals.has(robot::SignalSet::HD);
-  const std::array<double, 2> rest_force = calcRestForce(in, cued);
-  int n_disp = 0, n_force = 0, n_torso = 0, n_audio = 0;
-  for (const auto& c : cued) {
-    const auto& row = table[std::size_t((c.box_step - 1) % 6)];
-    const Eigen::Vector2d dir = Eigen::Vector2d(row.dir_x, row.dir_y).normalized();
-    const std::size_t h = std::size_t(c.hand);
-    if (c.onset >= 0) {
-      const CueExcursion x = findCueExcursion(in, c);
-      if (haptic) {
-        m.haptic_displacement.magnitude += x.hand.norm();
-        m.haptic_displacement.agreement += agreement(x.hand, dir);
-        m.haptic_displacement.lead_s += c.liftoff - c.onset;
-        ++n_disp;
-        if (human && rest_force[h] > 0) {
-          m.haptic_force.magnitude += x.force_norm / rest_force[h];  // Weber ratio
-          m.haptic_force.agreement += agreement(x.force, dir);
-          m.haptic_force.lead_s += c.liftoff - c.onset;
-          ++n_force;
-        }
-      }
-      if (in.signals.has(robot::SignalSet::TR)) {
-        // The cueing side's shoulder moves forward by -side * yaw (left: side = +1).
-        const double side = c.hand == 0 ? 1.0 : -1.0;
-        m.visual_torso.magnitude += std::abs(x.torso_yaw);
-        m.visual_torso.agreement += agreement(Eigen::Vector2d(-side * x.torso_yaw, 0), dir);
-        m.visual_torso.lead_s += c.liftoff - c.onset;
-        ++n_torso;
-      }
-    }
-    if (c.speech >= 0 && in.signals.hasSpeech()) {
-      m.audio.magnitude += 1;
-      m.audio.agreement += 1;  // the words name this step (SD) or count it (SC)
-      m.audio.lead_s += c.liftoff - c.speech;
-      ++n_audio;
-    }
-  }
-  averageChannel(m.haptic_displacement, n_disp);
-  averageChannel(m.haptic_force, n_force);
-  averageChannel(m.visual_torso, n_torso);
-  averageChannel(m.audio, n_audio);
-  m.audio_describes_step = in.signals.has(robot::SignalSet::SD);
-  double sum = 0;
-  int n = 0;
-  for (const CueChannel* ch : {&m.haptic_displacement, &m.haptic_force, &m.visual_torso})
-    if (ch->present) sum += ch->agreement, ++n;
-  if (n) m.cue_direction_agreement = sum / n;
+bool hasFollowerSamples(const TrialResult& r) {
+  return r.follower.present && !r.samples.empty() &&
+         std::all_of(r.samples.begin(), r.samples.end(), [](const Sample& s) { return s.follower.has_value(); });
 }
 
 }  // namespace
 
 TrialMetrics computeMetrics(const TrialResult& r, const TrialParams& p, const RobotFrames& frames) {
-  MetricsInput in{r, frames, p.leading ? p.leading->signals : robot::SignalSet{}, p.sample_rate_hz, {}, {}, {}, 0};
-  in.t = column(r.samples, [](const Sample& s) { return s.robot.t; });
-  for (std::size_t h = 0; h < 2; ++h)
-    in.f_norm[h] = column(r.samples, [h](const Sample& s) {
-      const SimTK::Vec3& f = s.robot.wrist_force_B[h];
-      return std::sqrt(square(f[0]) + square(f[1]) + square(f[2]));
-    });
-  in.robot_steps = findStepWindows(r.events, Actor::Robot);
-  in.first_liftoff = in.robot_steps.empty() ? r.duration_s : in.robot_steps.front().liftoff;
-  const bool human = r.follower.present;
-
+  const MetricsInput in = detail::makeMetricsInput(r, p, frames);
+  const bool human = hasFollowerSamples(r);
   TrialMetrics m;
   m.partner = human ? "human" : "none";
-  m.signals = r.signals;
+  m.signals = r.signals;  // the label, for the tables; nothing reads it
   addHandInteraction(in, m);
   addRobotSmoothness(in, m);
-  if (human) addFollower(in, m);
-  addLegibility(in, human, m);
+  detail::addChannels(in, m);
   m.min_zmp_margin_m = r.min_zmp_margin_m;
   m.safety_stop = r.safety_stop;
   m.fell = r.fell;
   m.human_fell = r.follower.fell;
   m.robot_steps = r.robot_steps;
-  m.comfort_proxy = calcComfortProxy(m);
-  m.confidence_proxy = calcConfidenceProxy(m, Perception{});
+  if (human) {
+    addFollower(in, m);
+    m.comfort_terms = detail::calcComfortTerms(in, m.human_hand_ldlj);
+    m.comfort_proxy = detail::calcComfort(*m.comfort_terms, m.safety_stop || m.fell || m.human_fell);
+    m.confidence_terms = detail::calcConfidenceTerms(in, m.confidence_proxy);
+  }
   return m;
 }
 
-Salience calcSalience(const TrialMetrics& m, const Perception& who) {
-  Salience s;
-  if (m.haptic_displacement.present)
-    s.haptic_displacement = m.haptic_displacement.magnitude / who.hand_displacement_threshold_m;
-  if (m.haptic_force.present) s.haptic_force = m.haptic_force.magnitude / who.force_weber_fraction;
-  if (m.visual_torso.present) s.visual_torso = m.visual_torso.magnitude / who.torso_yaw_threshold_rad;
-  if (m.audio.present) s.audio = std::numeric_limits<double>::infinity();  // speech at conversational level
-  return s;
-}
-
-double calcConfidenceProxy(const TrialMetrics& m, const Perception& who) {
-  const Salience s = calcSalience(m, who);
-  const double rt = who.choiceReactionS();
-  // Weibull psychometric function with D(1) = 1/2: detection at threshold half the time.
-  auto detect = [&](double salience) {
-    return std::isinf(salience) ? 1.0 : 1.0 - std::pow(2.0, -std::pow(salience, who.psychometric_slope));
-  };
-  auto timing = [&](double lead) { return std::clamp(lead / rt, 0.0, 1.0); };
-  double miss = 1;
-  auto channel = [&](const std::optional<double>& sal, const CueChannel& ch, double content) {
-    if (!sal) return;
-    miss *= 1 - detect(*sal) * ch.agreement * content * timing(ch.lead_s);
-  };
-  channel(s.haptic_displacement, m.haptic_displacement, 1);
-  channel(s.haptic_force, m.haptic_force, 1);
-  channel(s.visual_torso, m.visual_torso, 1);
-  channel(s.audio, m.audio, m.audio_describes_step ? 1.0 : who.pattern_knowledge);
-  return 1 - miss;
-}
-
-double calcComfortProxy(const TrialMetrics& m) {
-  std::vector<double> terms;
-  terms.push_back(1 - std::min(1.0, std::max(m.sustained_force_N / kIsoHandQuasiStaticN,
-                                             m.peak_force_N / kIsoHandTransientN)));
-  const auto& ldlj = m.human_hand_ldlj ? m.human_hand_ldlj : m.robot_hand_ldlj;
-  if (ldlj) terms.push_back(std::min(1.0, std::exp(*ldlj - minimumJerkLdlj())));
-  if (m.human_arm_effort_Nm && m.human_arm_baseline_Nm && *m.human_arm_baseline_Nm > 0)
-    terms.push_back(*m.human_arm_baseline_Nm / (*m.human_arm_baseline_Nm + *m.human_arm_effort_Nm));
-  terms.push_back(m.fell || m.human_fell || m.safety_stop ? 0.0 : 1.0);
-  double sum = 0;
-  for (double x : terms) sum += x;
-  return sum / double(terms.size());
-}
+// ---- JSON ---------------------------------------------------------------------------------------
 
 namespace {
 
 nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 
 /// Always the same keys, so tables built from many trials have the same columns.
-nlohmann::json channelJson(const CueChannel& c, const std::optional<double>& salience) {
+nlohmann::json channelJson(const CueChannel& c) {
   auto v = [&](double x) { return c.present ? nlohmann::json(x) : nlohmann::json(nullptr); };
-  return {{"magnitude", v(c.magnitude)}, {"agreement", v(c.agreement)}, {"lead_s", v(c.lead_s)},
-          {"salience", opt(salience)}};
+  return {{"magnitude", v(c.magnitude)},
+          {"detected_steps", c.detected_steps},
+          {"agreement", opt(c.agreement)},
+          {"lead_s", opt(c.lead_s)}};
+}
+
+nlohmann::json termJson(const ComfortTerm& t) { return {{"x", opt(t.x)}, {"value", opt(t.value())}}; }
+
+nlohmann::json comfortJson(const std::optional<ComfortTerms>& c) {
+  const ComfortTerms none;
+  const ComfortTerms& t = c ? *c : none;
+  auto pair = [&](const std::array<double, 2>& v) {
+    return c ? nlohmann::json{{"left", v[0]}, {"right", v[1]}}
+             : nlohmann::json{{"left", nullptr}, {"right", nullptr}};
+  };
+  nlohmann::json j;
+  j["force"] = termJson(t.force);
+  j["force"]["hold_N"] = pair(t.hold_force_N);
+  j["force"]["stepping_rms_N"] = pair(t.stepping_rms_force_N);
+  j["smoothness"] = termJson(t.smoothness);
+  j["effort"] = termJson(t.effort);
+  j["effort"]["hold_Nm"] = opt(t.effort_hold_Nm);
+  j["effort"]["stepping_Nm"] = opt(t.effort_stepping_Nm);
+  j["work"] = termJson(t.work);
+  j["work"]["positive_per_step_J"] = opt(t.positive_work_per_step_J);
+  j["work"]["step_length_m"] = opt(t.step_length_m);
+  j["balance"] = termJson(t.balance);
+  j["balance"]["max_dcm_error_m"] = opt(t.max_dcm_error_m);
+  j["timing"] = termJson(t.timing);
+  j["timing"]["impulse_per_step_Ns"] = opt(t.timing_impulse_per_step_Ns);
+  return j;
+}
+
+nlohmann::json confidenceJson(const std::optional<ConfidenceTerms>& c) {
+  auto count = [&](int v) { return c ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  const ConfidenceTerms none;
+  const ConfidenceTerms& t = c ? *c : none;
+  return {{"steps", count(t.steps)},
+          {"mean_commit_posterior", opt(t.mean_commit_posterior)},
+          {"mean_review_posterior", opt(t.mean_review_posterior)},
+          {"mean_hesitation_s", opt(t.mean_hesitation_s)},
+          {"mean_hesitation_discount", opt(t.mean_hesitation_discount)},
+          {"reviewed_steps", count(t.reviewed_steps)},
+          {"corrected_steps", count(t.corrected_steps)},
+          {"wrong_steps", count(t.wrong_steps)},
+          {"missed_steps", count(t.missed_steps)}};
 }
 
 void flatten(const nlohmann::json& j, const std::string& prefix, std::vector<std::pair<std::string, std::string>>& out) {
@@ -524,13 +444,11 @@ nlohmann::json toJson(const TrialMetrics& m) {
   j["human_hand_ldlj"] = opt(m.human_hand_ldlj);
   j["human_arm_effort_Nm"] = opt(m.human_arm_effort_Nm);
   j["cue_lead_time_s"] = opt(m.cue_lead_time_s);
-  const Salience s = calcSalience(m, Perception{});
-  j["cue"]["haptic_displacement"] = channelJson(m.haptic_displacement, s.haptic_displacement);
-  j["cue"]["haptic_force"] = channelJson(m.haptic_force, s.haptic_force);
-  j["cue"]["visual_torso"] = channelJson(m.visual_torso, s.visual_torso);
-  // Speech counts as fully salient; infinity is not JSON, so its salience is not written.
-  j["cue"]["audio"] = {{"lead_s", m.audio.present ? nlohmann::json(m.audio.lead_s) : nlohmann::json(nullptr)},
-                       {"describes_step", m.audio.present ? nlohmann::json(m.audio_describes_step) : nlohmann::json(nullptr)}};
+  j["cue"]["haptic_displacement"] = channelJson(m.haptic_displacement);
+  j["cue"]["haptic_force"] = channelJson(m.haptic_force);
+  j["cue"]["visual_torso"] = channelJson(m.visual_torso);
+  j["cue"]["visual_sway"] = channelJson(m.visual_sway);
+  j["cue"]["audio"] = channelJson(m.audio);
   j["cue_direction_agreement"] = opt(m.cue_direction_agreement);
   j["follower_timing_error_s"] = opt(m.follower_timing_error_s);
   j["follower_wrong_steps"] = m.follower_wrong_steps ? nlohmann::json(*m.follower_wrong_steps) : nlohmann::json(nullptr);
@@ -540,9 +458,10 @@ nlohmann::json toJson(const TrialMetrics& m) {
   j["fell"] = m.fell;
   j["human_fell"] = m.human_fell;
   j["robot_steps"] = m.robot_steps;
-  j["cued_steps"] = m.cued_steps;
-  j["comfort_proxy"] = m.comfort_proxy;
-  j["confidence_proxy"] = m.confidence_proxy;
+  j["comfort_proxy"] = opt(m.comfort_proxy);
+  j["confidence_proxy"] = opt(m.confidence_proxy);
+  j["comfort_terms"] = comfortJson(m.comfort_terms);
+  j["confidence_terms"] = confidenceJson(m.confidence_terms);
   return j;
 }
 

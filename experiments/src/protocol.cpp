@@ -100,16 +100,6 @@ Partner parsePartner(const std::string& name) {
   throw InputError("--partner: '" + name + "' is not one of human, none");
 }
 
-Perception Participant::perception() const {
-  Perception p;
-  p.hand_displacement_threshold_m *= displacement_threshold_factor;
-  p.force_weber_fraction *= force_threshold_factor;
-  p.torso_yaw_threshold_rad *= torso_threshold_factor;
-  // Mapping a step count to the step needs the box step's pattern: none at dance level 1, fully at 5.
-  p.pattern_knowledge = (dance_experience - 1) / 4.0;
-  return p;
-}
-
 std::vector<int> apportion(const std::vector<int>& counts, int n) {
   int total = 0;
   for (int c : counts) total += c;
@@ -341,25 +331,19 @@ TrialMetrics readMetricsJson(const nlohmann::json& j) {
   auto channel = [&](const char* name, CueChannel& c) {
     const auto& v = j.at("cue").at(name);
     c.present = !v.at("magnitude").is_null();
-    if (c.present) c.magnitude = v.at("magnitude"), c.agreement = v.at("agreement"), c.lead_s = v.at("lead_s");
+    if (c.present) c.magnitude = v.at("magnitude"), c.agreement = getOpt(v.at("agreement")), c.lead_s = getOpt(v.at("lead_s"));
   };
   channel("haptic_displacement", m.haptic_displacement);
   channel("haptic_force", m.haptic_force);
   channel("visual_torso", m.visual_torso);
-  const auto& a = j.at("cue").at("audio");
-  m.audio.present = !a.at("lead_s").is_null();
-  if (m.audio.present) {
-    m.audio.magnitude = 1, m.audio.agreement = 1, m.audio.lead_s = a.at("lead_s");
-    m.audio_describes_step = a.at("describes_step");
-  }
+  channel("audio", m.audio);
   m.safety_stop = j.at("safety_stop");
   m.fell = j.at("fell");
   m.human_fell = j.at("human_fell");
   m.robot_steps = j.at("robot_steps");
-  m.cued_steps = j.at("cued_steps");
   m.min_zmp_margin_m = j.at("min_zmp_margin_m");
-  m.comfort_proxy = j.at("comfort_proxy");
-  m.confidence_proxy = j.at("confidence_proxy");
+  m.comfort_proxy = getOpt(j.at("comfort_proxy"));
+  m.confidence_proxy = getOpt(j.at("confidence_proxy"));
   return m;
 }
 
@@ -377,7 +361,6 @@ std::vector<TrialRow> rateTrials(const std::vector<Participant>& participants, c
                                  const std::vector<TrialMetrics>& metrics) {
   std::vector<TrialRow> rows;
   for (const auto& who : participants) {
-    const Perception perception = who.perception();
     std::vector<TrialRow> mine;
     for (std::size_t k = 0; k < who.order.size(); ++k) {
       const StudyTrial& t = studyTrials()[std::size_t(who.order[k] - 1)];
@@ -388,8 +371,8 @@ std::vector<TrialRow> rateTrials(const std::vector<Participant>& participants, c
       row.trial = t;
       row.run = plan.runs[run].name;
       row.metrics = metrics[run];
-      row.comfort = calcComfortProxy(row.metrics);
-      row.confidence = calcConfidenceProxy(row.metrics, perception);
+      row.comfort = row.metrics.comfort_proxy.value_or(0);
+      row.confidence = row.metrics.confidence_proxy.value_or(0);
       row.comfort_rating = ratingFromProxy(row.comfort);
       row.confidence_rating = ratingFromProxy(row.confidence);
       mine.push_back(row);

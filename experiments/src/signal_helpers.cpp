@@ -92,4 +92,15 @@ double sustainedForce(const std::vector<double>& f, double dt, double window_s) 
   return best;
 }
 
+double calcTorqueRateCost(double A_Nm, double f1_Hz, double P1_W, double f2_Hz, double P2_W) {
+  // P = a (2A/pi) + b (4 A f) at both frequencies: the torque term cancels in the difference.
+  const double b = (P2_W - P1_W) / (4 * A_Nm * (f2_Hz - f1_Hz));
+  const double a = (P1_W - b * 4 * A_Nm * f1_Hz) / (2 * A_Nm / M_PI);
+  return b / a;
+}
+
+double calcChoiceReactionTime(int alternatives, double a_s, double b_s_per_bit) {
+  return a_s + b_s_per_bit * std::log2(double(alternatives) + 1);
+}
+
 }  // namespace duet::experiments

@@ -1,9 +1,10 @@
 #pragma once
 // A trial's metrics (docs/metrics.md has each formula and its source): hand interaction forces,
-// ISO/TS 15066 margins, smoothness, legibility, balance, and the comfort and confidence proxies.
-// They are computed from what a trial produces (TrialResult, plus the robot frames recorded with
-// recordFrames); a metric that needs the human follower is absent (std::nullopt, JSON null)
-// when the trial has none, never faked.
+// ISO/TS 15066 margins (safety), smoothness, legibility channels, balance, and the follower's
+// comfort and confidence. They are computed from what a trial produces (TrialResult, plus the
+// robot frames recorded with recordFrames) and never from the name of its signal set: every
+// channel is measured in every trial. A metric that needs the human follower is absent
+// (std::nullopt, JSON null) when the trial has none, never faked.
 
 #include <nlohmann/json.hpp>
 
@@ -13,7 +14,6 @@
 #include <vector>
 
 #include "duet/experiments/trial.h"
-#include "duet/human/perception.h"
 
 namespace duet::experiments {
 
@@ -34,6 +34,16 @@ double minimumJerkLdlj();
 /// The largest force held for at least `window_s` (max over t of the min over [t, t+window]).
 double sustainedForce(const std::vector<double>& force, double dt, double window_s);
 
+/// Cost of torque rate relative to torque, s: effort = mean|tau| + c mean|dtau/dt|. From van der
+/// Zee & Kuo 2021 (docs/metrics.md "effort" has the derivation; calcTorqueRateCost repeats it).
+constexpr double kTorqueRateCost_s = 2.0;
+/// The ratio b/a of the effort model a mean|tau| + b mean|dtau/dt| that fits the net metabolic
+/// powers P1, P2 (W) of a sinusoidal torque of amplitude A (N m) at f1, f2 (Hz): mean|tau| =
+/// 2A/pi, mean|dtau/dt| = 4Af. s.
+double calcTorqueRateCost(double A_Nm, double f1_Hz, double P1_W, double f2_Hz, double P2_W);
+/// Hick-Hyman choice reaction time a + b log2(n + 1), s (Hick 1952, Hyman 1953).
+double calcChoiceReactionTime(int alternatives, double a_s = 0.2, double b_s_per_bit = 0.15);
+
 // ---- the robot frames the trial files lack --------------------------------------------------
 
 /// World-frame robot hand and sole positions and the base orientation at the sample rate,
@@ -47,25 +57,6 @@ struct RobotFrames {
 /// p.on_sample is already set (one hook per trial).
 void recordFrames(TrialParams& p, RobotFrames& out);
 
-// ---- perception (who reads the cue) ---------------------------------------------------------
-
-/// The follower's perception constants for the legibility proxy (docs/metrics.md, sources
-/// there). A virtual participant scales the thresholds by its own factors.
-struct Perception {
-  // The follower model's population medians (human/perception.h is their one place).
-  double hand_displacement_threshold_m = human::PerceptionParams{}.displacement.threshold;  ///< m
-  double force_weber_fraction = human::PerceptionParams{}.force_weber_fraction;  ///< of the resting force
-  double torso_yaw_threshold_rad = human::PerceptionParams{}.torso.threshold;     ///< rad
-  double psychometric_slope = 3.0;              ///< Weibull beta
-  double simple_reaction_s = 0.2;               ///< Hick-Hyman intercept
-  double reaction_s_per_bit = 0.15;             ///< Hick-Hyman slope
-  int alternatives = 6;                         ///< the box step's six steps
-  /// How well the follower maps a step count to the step (SC): 0 (cannot) .. 1 (knows the box
-  /// step). The population-average participant: 0.5.
-  double pattern_knowledge = 0.5;
-  double choiceReactionS() const;  ///< a + b log2(n + 1)
-};
-
 // ---- one trial's metrics --------------------------------------------------------------------
 
 struct HandInteraction {
@@ -75,17 +66,41 @@ struct HandInteraction {
   double sustained_force_N = 0;                        ///< held >= 0.5 s (ISO quasi-static)
 };
 
-/// One legibility channel of the trial's cues: measured magnitude at the cueing side, agreement
-/// of its direction with the step's, and the time from its onset to the robot's lift-off.
+/// One legibility channel, measured per robot step over [the step's cue onset (its cycle's
+/// start without a cue), its lift-off]: the largest change from the window's start.
 struct CueChannel {
-  bool present = false;
-  double magnitude = 0;   ///< mean over cued steps (m, N, rad; 1 for audio)
-  double agreement = 0;   ///< mean cos(cue direction, step direction), clipped at 0
-  double lead_s = 0;      ///< mean onset -> lift-off
+  bool present = false;   ///< measured on at least one step
+  double magnitude = 0;   ///< mean over steps of the largest change (m, Weber ratio, rad, m; words)
+  int detected_steps = 0; ///< steps whose change passed the follower model's median threshold
+  std::optional<double> agreement;  ///< mean cos(change, step direction), clipped at 0, detected steps
+  std::optional<double> lead_s;     ///< mean threshold crossing (speech: onset) -> lift-off
+};
+
+/// The comfort terms: x >= 0 a stimulus over the follower's own reference, value 1/(1 + x).
+struct ComfortTerm {
+  std::optional<double> x;
+  std::optional<double> value() const { return x ? std::optional<double>(1 / (1 + *x)) : std::nullopt; }
+};
+struct ComfortTerms {
+  ComfortTerm force, smoothness, effort, work, balance, timing;
+  std::array<double, 2> hold_force_N{0, 0};      ///< F_hold per hand (left, right), start hold
+  std::array<double, 2> stepping_rms_force_N{0, 0};  ///< RMS |f| per hand over the stepping time
+  std::optional<double> effort_hold_Nm, effort_stepping_Nm;  ///< E (N m) of the effort model
+  std::optional<double> positive_work_per_step_J, step_length_m;
+  std::optional<double> max_dcm_error_m;
+  std::optional<double> timing_impulse_per_step_Ns;
+};
+
+/// The parts of the follower's confidence (docs/metrics.md "confidence").
+struct ConfidenceTerms {
+  int steps = 0;  ///< robot steps that lifted off (the mean's denominator)
+  std::optional<double> mean_commit_posterior, mean_review_posterior, mean_hesitation_s;
+  std::optional<double> mean_hesitation_discount;
+  int reviewed_steps = 0, corrected_steps = 0, wrong_steps = 0, missed_steps = 0;
 };
 
 struct TrialMetrics {
-  std::string signals = "NS";
+  std::string signals = "NS";  ///< the label only: nothing below reads it
   std::string partner = "none";
   std::array<HandInteraction, 2> hand;
   double peak_force_N = 0, sustained_force_N = 0;  ///< max over hands
@@ -95,35 +110,27 @@ struct TrialMetrics {
   double robot_hand_jerk_rms_m_s3 = 0;          ///< world frame, both hands, stepping time
   std::optional<double> robot_hand_ldlj;        ///< mean over steps (swing windows)
   std::optional<double> human_hand_jerk_rms_m_s3, human_hand_ldlj;
-  std::optional<double> human_arm_effort_Nm;    ///< RMS shoulder+elbow torque above baseline
-  std::optional<double> human_arm_baseline_Nm;  ///< RMS posture-holding torque (start hold)
-  std::optional<double> cue_lead_time_s;        ///< first cue onset -> lift-off, mean
-  CueChannel haptic_displacement, haptic_force, visual_torso, audio;
-  bool audio_describes_step = false;            ///< SD (else SC counts only)
-  std::optional<double> cue_direction_agreement;  ///< mean over the present directional channels
+  std::optional<double> human_arm_effort_Nm;    ///< RMS over the stepping time of the torque above gravity
+  std::optional<double> cue_lead_time_s;        ///< mean over steps of earliest onset -> lift-off
+  /// Robot hand (stepping side, base frame), its wrist-force change over its start-hold force,
+  /// torso yaw, base (COM) sway over its feet, speech (magnitude: words).
+  CueChannel haptic_displacement, haptic_force, visual_torso, visual_sway, audio;
+  std::optional<double> cue_direction_agreement;  ///< mean over the directional channels' agreement
   std::optional<double> follower_timing_error_s;
   std::optional<int> follower_wrong_steps;
   std::optional<double> min_feet_distance_m;
   double min_zmp_margin_m = 0;
   bool safety_stop = false, fell = false;
   bool human_fell = false;  ///< the follower fell (always false with the robot alone)
-  int robot_steps = 0, cued_steps = 0;
-  /// The proxies for the population-average participant (Perception{}).
-  double comfort_proxy = 0, confidence_proxy = 0;
+  int robot_steps = 0;
+  std::optional<ComfortTerms> comfort_terms;
+  std::optional<ConfidenceTerms> confidence_terms;
+  std::optional<double> comfort_proxy, confidence_proxy;  ///< in [0, 1]; null without a follower
 };
 
 /// @param frames the robot frames recorded with recordFrames (required: world-frame hands).
+/// Reads neither p.leading->signals nor r.signals (except to copy the label).
 TrialMetrics computeMetrics(const TrialResult& r, const TrialParams& p, const RobotFrames& frames);
-
-/// Salience of each channel (magnitude over the perception threshold; nullopt when absent).
-struct Salience {
-  std::optional<double> haptic_displacement, haptic_force, visual_torso, audio;
-};
-Salience calcSalience(const TrialMetrics& m, const Perception& who);
-/// Probability-summation legibility in [0, 1] (docs/metrics.md).
-double calcConfidenceProxy(const TrialMetrics& m, const Perception& who);
-/// Mean of the available comfort terms in [0, 1] (docs/metrics.md).
-double calcComfortProxy(const TrialMetrics& m);
 
 /// Deterministic JSON (null for absent metrics), and the same flattened to dotted names.
 nlohmann::json toJson(const TrialMetrics& m);

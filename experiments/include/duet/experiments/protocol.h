@@ -51,7 +51,6 @@ struct Participant {
   /// Scales of the follower's arm and trunk stiffness and of its reaction delays (1: the model's
   /// population-median values; docs/protocol.md gives the spreads and the robot-experience term).
   double arm_stiffness_scale = 1, reaction_time_scale = 1;
-  Perception perception() const;  ///< Perception{} with this participant's factors
   std::vector<int> order;         ///< trial ids in the order run (blocks in sequence)
 };
 
