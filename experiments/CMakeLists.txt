@@ -16,6 +16,7 @@ add_library(duet_experiments
   src/metrics_channels.cpp
   src/metrics_comfort.cpp
   src/metrics_confidence.cpp
+  src/metrics_json.cpp
   src/signal_helpers.cpp
   src/sweep.cpp
   src/protocol.cpp

@@ -129,6 +129,7 @@ struct HandBuilt {
     r = TrialResult{};
     frames = RobotFrames{};
     r.follower.present = true;
+    const SimTK::Rotation kBaseAxes(0.0, SimTK::ZAxis);  // the base along the world's axes
     for (int i = 0; i <= int(std::lround(kEnd * kRate)); ++i) {
       const double t = i * kDt;
       Sample s;
@@ -148,12 +149,13 @@ struct HandBuilt {
       // The stepping foot's sole travels 0.2 m forward during each swing.
       std::array<SimTK::Vec3, 2> sole{SimTK::Vec3(0, 0.075, 0), SimTK::Vec3(0, -0.075, 0)};
       for (int k = 0; k < 3; ++k) {
-        const double done = std::clamp((t - kLift[k]) / kSwing, 0.0, 1.0);
+        // (from the first sample after the lift-off to the last before the landing)
+        const double done = std::clamp((t - kLift[k] - 0.005) / (kSwing - 0.01), 0.0, 1.0);
         sole[std::size_t(k % 2)][0] += 0.2 * done;
       }
       frames.sole_W.push_back(sole);
       frames.hand_W.push_back({SimTK::Vec3(0.3, 0.2, 1), SimTK::Vec3(0.3, -0.2, 1)});
-      frames.R_WB.push_back(SimTK::Rotation());
+      frames.R_WB.push_back(kBaseAxes);
     }
     auto event = [&](double t, Actor a, EventKind k, int step, int foot) {
       TrialEvent e = makeEvent(t, a, k);
@@ -240,7 +242,9 @@ TEST(Metrics, EffortTermCountsTorqueAndItsRate) {
   b.effort = [&](double t) { return inStepping(t) ? 2 + A * (1 - std::cos(2 * M_PI * f * (t - kHoldEnd))) : 2.0; };
   const ComfortTerms c = *b.metrics().comfort_terms;
   const double e_step = 2 + A + kTorqueRateCost_s * 4 * A * f;
-  EXPECT_NEAR(*c.effort_hold_Nm, 2.0, 1e-12);
+  // The zero-phase low-pass spreads the stepping's onset over ~1/fc = 0.1 s into the hold's last
+  // samples (0.6 s of hold): its rate there adds 0.3% (measured); 0.5% of 2 N m.
+  EXPECT_NEAR(*c.effort_hold_Nm, 2.0, 0.01);
   // 301 samples of 3 periods plus the 10 Hz low-pass (gain 0.9999 at 1 Hz): 1%.
   EXPECT_NEAR(*c.effort_stepping_Nm, e_step, 0.01 * e_step);
   EXPECT_NEAR(*c.effort.x, (e_step - 2) / 2, 0.01 * e_step / 2);
