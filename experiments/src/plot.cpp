@@ -169,6 +169,9 @@ PlotScript sweepPlotScript(const std::string& dir) {
   for (const auto& [metric, label] : metrics) {
     const int mc = csv.column(metric);
     if (mc < 0) continue;
+    // A metric absent at every point (the follower's, in a sweep without it) has nothing to plot.
+    if (std::all_of(csv.rows.begin(), csv.rows.end(), [mc](const auto& r) { return r[std::size_t(mc)].empty(); }))
+      continue;
     const std::string safe = [&] {
       std::string n = metric;
       std::replace(n.begin(), n.end(), '.', '_');
