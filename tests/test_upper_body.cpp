@@ -1,7 +1,8 @@
 // The upper-body controller (method.md §3) on hand-computed inputs: admittance, impedance and
 // their sum, the contact thresholds, the F_app axis release, the 1/n_h Jacobian-transpose
-// average, the gain ramps, the G_J^i lowering and the velocity and position clamps; parameter
-// validation (test_upper_body_reemc.cpp: the same on the real REEM-C).
+// average, the gain ramps and the targets' transitions, the G_J^i lowering and the velocity
+// and position clamps; parameter validation (test_upper_body_reemc.cpp: the same on the real
+// REEM-C).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,6 +18,7 @@
 #include "duet/input_error.h"
 #include "duet/robot/robot.h"
 #include "duet/robot/upper_body.h"
+#include "duet/robot/upper_body_task.h"
 #include "support/upper_body_test_support.h"
 
 namespace {
@@ -26,8 +28,10 @@ using duet::robot::GainRamp;
 using duet::robot::HandInput;
 using duet::robot::HandJacobian;
 using duet::robot::kUpperBodyJoints;
+using duet::robot::TargetRamp;
 using duet::robot::UpperBodyController;
 using duet::robot::UpperBodyParams;
+using duet::robot::UpperBodyTargets;
 using duet::robot::UpperBodyVector;
 using duet::robot::Vector6d;
 using Hands = std::array<HandInput, 2>;
@@ -93,6 +97,105 @@ TEST(GainRamp, ZeroTransitionIsAStepAndNegativeIsRejected) {
   EXPECT_EQ(r.value(1.0), 0.0);
   try {
     GainRamp bad(1.0, -0.1);
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "controller.transition_s: -0.1 must be >= 0");
+  }
+}
+
+// ---- TargetRamp: the targets move along the gains' transition law ----
+
+/// Targets a cue might ask for: the left hand `dx` (m) forward and turned `yaw` (rad) about z,
+/// F_app on its x axis, the joint targets shifted by `dq` (rad).
+UpperBodyTargets cueTargets(double dx, double yaw, double f, double dq) {
+  UpperBodyTargets t;
+  t.X_d[0].translation() = Eigen::Vector3d(0.35 + dx, 0.2, 0.9);
+  t.X_d[0].linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  t.X_d[1].translation() = Eigen::Vector3d(0.35, -0.2, 0.9);
+  t.F_app[0][0] = f;
+  t.q_d = midPosture() + UpperBodyVector::Constant(dq);
+  return t;
+}
+
+double yawOf(const Eigen::Isometry3d& X) { return std::atan2(X.linear()(1, 0), X.linear()(0, 0)); }
+
+TEST(TargetRamp, HalfwayAtHalfTheTransitionAndTheGoalAfterIt) {
+  const double tt = 0.5, t0 = 3.0;
+  TargetRamp r(cueTargets(0, 0, 0, 0), tt);
+  const UpperBodyTargets goal = cueTargets(0.05, 0.4, 1.5, 0.1);
+  r.setGoal(goal, t0);
+  const UpperBodyTargets start = r.commanded(t0), mid = r.commanded(t0 + tt / 2);
+  EXPECT_EQ(start.X_d[0].translation().x(), 0.35);  // s(0) = 0: the old targets, no jump
+  // s(1/2) = 1/2 exactly: position, wrench and q_d halfway; the slerp's angle halfway.
+  EXPECT_NEAR(mid.X_d[0].translation().x(), 0.35 + 0.025, kTol);
+  EXPECT_NEAR(yawOf(mid.X_d[0]), 0.2, kTol);
+  EXPECT_NEAR(mid.F_app[0][0], 0.75, kTol);
+  EXPECT_NEAR(mid.q_d[3], 0.05, kTol);
+  EXPECT_EQ(mid.X_d[1].matrix(), goal.X_d[1].matrix());  // the other hand did not change
+  // From t0 + t_t on: the goal itself, bit for bit (F_app's zero axes stay exactly zero).
+  const UpperBodyTargets end = r.commanded(t0 + tt);
+  EXPECT_EQ(end.X_d[0].matrix(), goal.X_d[0].matrix());
+  EXPECT_EQ(end.F_app[0], goal.F_app[0]);
+  EXPECT_EQ(end.q_d, goal.q_d);
+}
+
+// The commanded position's velocity by central differences over h: for the cubic p(t) the
+// difference quotient is exact up to h^2/6 |p'''| = h^2/6 * 12 |dx| / t_t^3 = 8e-11 m/s (and
+// round-off ~1e-17 m / h = 1e-12 m/s): 1e-9 m/s leaves margin, a wrong profile is >= 1e-4 off.
+TEST(TargetRamp, VelocityIsMinJerkPeakingAtHalfTheTransition) {
+  const double tt = 0.5, t0 = 1.0, dx = 0.05, h = 1e-5;
+  TargetRamp r(cueTargets(0, 0, 0, 0), tt);
+  r.setGoal(cueTargets(dx, 0.4, 0, 0), t0);
+  auto x = [&](double t) { return r.commanded(t).X_d[0].translation().x(); };
+  auto v = [&](double t) { return (x(t + h) - x(t - h)) / (2 * h); };
+  double peak = 0, t_peak = 0;
+  for (int k = 1; k < 100; ++k) {
+    const double t = t0 + tt * k / 100.0;
+    EXPECT_NEAR(v(t), r.rates(t).V_d[0][0], 1e-9) << "tau " << k / 100.0;  // rates() is d/dt
+    EXPECT_NEAR(r.rates(t).V_d[0][5], 0.4 / dx * r.rates(t).V_d[0][0], 1e-12);  // yaw, same s'
+    if (v(t) > peak) peak = v(t), t_peak = t;
+  }
+  EXPECT_NEAR(peak, 1.5 * dx / tt, 1e-9);  // s'(1/2) = 1.5 / t_t
+  EXPECT_NEAR(t_peak, t0 + tt / 2, 1e-12);
+  // Zero velocity at both ends: a straddling difference sees only s(h) ~ 3 h^2 / t_t^2, i.e.
+  // at most 1.5 dx h / t_t^2 = 3e-6 m/s, where a linear ramp would show dx / (2 t_t) = 0.05.
+  const double end_bound = 1.5 * dx * h / (tt * tt) * 1.01;
+  EXPECT_LT(std::abs(v(t0)), end_bound);
+  EXPECT_LT(std::abs(v(t0 + tt)), end_bound);
+  EXPECT_EQ(r.rates(t0 + tt).V_d[0], Vector6d::Zero());
+  EXPECT_EQ(r.rates(t0 - h).V_d[0], Vector6d::Zero());
+}
+
+TEST(TargetRamp, ChangeMidTransitionStartsFromTheCommandedValue) {
+  const double tt = 0.5, h = 1e-6;
+  TargetRamp r(cueTargets(0, 0, 0, 0), tt);
+  r.setGoal(cueTargets(0.05, 0.4, 1.5, 0.1), 0.0);  // a cue's onset
+  const double t1 = 0.3 * tt;
+  const UpperBodyTargets before = r.commanded(t1), just_before = r.commanded(t1 - h);
+  r.setGoal(cueTargets(0, 0, 0, 0), t1);  // and back before it is reached
+  const UpperBodyTargets after = r.commanded(t1), just_after = r.commanded(t1 + h);
+  EXPECT_EQ(after.X_d[0].matrix(), before.X_d[0].matrix());  // no jump: the same value
+  EXPECT_EQ(after.F_app[0], before.F_app[0]);
+  EXPECT_EQ(after.q_d, before.q_d);
+  // Continuous across the change: over 2h the position moves at most the peak speed times 2h.
+  EXPECT_LT(std::abs(just_after.X_d[0].translation().x() - just_before.X_d[0].translation().x()),
+            1.5 * 0.05 / tt * 2 * h);
+  // The new transition runs its own t_t from t1: halfway from where it left at t1 + t_t / 2.
+  const double x1 = before.X_d[0].translation().x();
+  EXPECT_NEAR(r.commanded(t1 + tt / 2).X_d[0].translation().x(), (x1 + 0.35) / 2, kTol);
+  EXPECT_EQ(r.commanded(t1 + tt).X_d[0].translation().x(), 0.35);
+  // Asking for the current goal again does not restart it.
+  r.setGoal(cueTargets(0, 0, 0, 0), t1 + tt / 4);
+  EXPECT_NEAR(r.commanded(t1 + tt / 2).X_d[0].translation().x(), (x1 + 0.35) / 2, kTol);
+}
+
+TEST(TargetRamp, ZeroTransitionIsAStepAndNegativeIsRejected) {
+  TargetRamp r(cueTargets(0, 0, 0, 0), 0.0);
+  r.setGoal(cueTargets(0.05, 0, 0, 0), 1.0);
+  EXPECT_EQ(r.commanded(0.999).X_d[0].translation().x(), 0.35);
+  EXPECT_EQ(r.commanded(1.0).X_d[0].translation().x(), 0.35 + 0.05);
+  try {
+    TargetRamp bad(cueTargets(0, 0, 0, 0), -0.1);
     FAIL() << "no InputError";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), "controller.transition_s: -0.1 must be >= 0");

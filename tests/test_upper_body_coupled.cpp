@@ -153,6 +153,10 @@ TEST(UpperBodyCoupled, TorsoSlewsAtItsConfiguredVelocityLimit) {
   robot::UpperBodyParams p = robot::UpperBodyParams::reemcDefaults();
   const double limit = 0.8;
   p.velocity_limit.head<robot::kTorsoJoints>().setConstant(limit);
+  // A step in q_d (t_t = 0): the clamp from the first tick is the subject here. With the
+  // default t_t the target itself moves at most 1.5 * 0.3 / 0.5 = 0.9 rad/s, and K_PJ q~ starts
+  // from zero (TargetStep below checks the ramped change).
+  p.transition_s = 0;
   StandingWithArms w(p);
   w.run(kAfterTare_s, [] {});
   const auto yaw = std::size_t(w.sim.robot().jointIndex(robot::upperBodyJointNames()[0]));
@@ -187,6 +191,76 @@ TEST(UpperBodyCoupled, TorsoSlewsAtItsConfiguredVelocityLimit) {
   EXPECT_NEAR(peak, limit * (1 + std::exp(-2.0)), 0.02 * limit);
   // ... and e has decayed by 0.25 s (w t = 15): the joint has moved as far as q_c, 2%.
   EXPECT_NEAR(moved, limit * 0.25, 0.02 * limit * 0.25);
+}
+
+/// The left hand's target moved `dx` (m) forward at kAfterTare_s, q_d solved to match (as a
+/// trial's HD cue does), with the targets' transition time t_t = `transition_s`; the hand's
+/// position error |p - p_d| (against the commanded target, the safety check's) and speed
+/// |J qdot| over the following t_t + 1 s.
+struct TargetStep {
+  double error_before = 0, error_max = 0;  // m
+  double speed_peak = 0, t_peak = 0;       // m/s; s after the change
+  double moved = 0;                        // m, along x, at the end
+  bool ik_converged = false;
+};
+
+TargetStep stepHandTarget(double dx, double transition_s) {
+  robot::UpperBodyParams p = robot::UpperBodyParams::reemcDefaults();
+  p.transition_s = transition_s;
+  StandingWithArms w(p);
+  w.run(kAfterTare_s, [] {});
+  TargetStep out;
+  out.error_before = w.task->positionErrors()[0];
+  const Eigen::Vector3d p0 = w.handInBase(0);
+  robot::UpperBodyTargets targets = w.task->getTargets();
+  targets.X_d[0].translation().x() += dx;
+  const robot::ArmIkResult ik = robot::solveArms(w.sim.robot(), targets.X_d, w.sim.robot().commands());
+  out.ik_converged = ik.converged;
+  targets.q_d = robot::gatherUpperBody(ik.q);
+  w.task->updTargets() = targets;  // the way TrialCues::switchCue changes them
+  double t = 0;
+  w.run(transition_s + 1.0, [&] {
+    out.error_max = std::max(out.error_max, w.task->positionErrors()[0]);
+    w.sim.system().realize(w.sim.getState(), SimTK::Stage::Velocity);
+    const double v = robot::calcHandKinematics(w.sim.robot(), w.sim.getState(), 0).V_BH.head<3>().norm();
+    if (v > out.speed_peak) out.speed_peak = v, out.t_peak = t;
+    t += w.period();
+  });
+  out.moved = (w.handInBase(0) - p0).x();
+  return out;
+}
+
+TEST(UpperBodyCoupled, TargetChangeMovesTheHandOverTheTransitionTime) {
+  const double dx = 0.05, tt = robot::UpperBodyParams::reemcDefaults().transition_s;  // HD, t_t
+  const TargetStep ramp = stepHandTarget(dx, tt);
+  const TargetStep snap = stepHandTarget(dx, 0.0);
+  std::cout << "target step " << dx << " m: error before " << ramp.error_before << " m, max "
+            << ramp.error_max << " m ramped, " << snap.error_max << " m snapped; speed peak "
+            << ramp.speed_peak << " m/s at " << ramp.t_peak << " s (min-jerk " << 1.5 * dx / tt
+            << " at " << tt / 2 << "), snapped " << snap.speed_peak << " m/s; moved " << ramp.moved
+            << " m\n";
+  ASSERT_TRUE(ramp.ik_converged && snap.ik_converged);
+  // Snapped, the error is the whole step at the switch tick, measured before the hand can
+  // move (the safety check's false alarm at a cue switch).
+  EXPECT_GT(snap.error_max, snap.error_before + 0.99 * dx);
+  // Ramped, the hand trails the moving target: by the servo's lag (2 zeta / w + dt = 35 ms,
+  // see HandsYieldAtTheAdmittanceLawsRate) plus the impedance loop's. Bound: twice the servo
+  // lag at the target's peak speed, 1.5 dx / t_t * 0.07 s = 10.5 mm, a fifth of the step.
+  const double v_peak = 1.5 * dx / tt, lag_bound_s = 2 * 0.035;
+  EXPECT_LT(ramp.error_max, ramp.error_before + v_peak * lag_bound_s);
+  // The hand's speed follows the min-jerk profile. A lag tau_c lowers the peak of that
+  // parabola-topped profile by ~8 (tau_c / t_t)^2 (filtering v = v_max (1 - (2 t' / t_t)^2):
+  // y ~ v - tau_c v' + tau_c^2 v''); with tau_c up to the 70 ms above, by <= 16%. A
+  // critically damped servo does not overshoot it: 5% for the contact's ripple. The peak comes
+  // after t_t / 2, by no more than that lag.
+  EXPECT_GT(ramp.speed_peak, (1 - 8 * std::pow(lag_bound_s / tt, 2)) * v_peak);
+  EXPECT_LT(ramp.speed_peak, 1.05 * v_peak);
+  EXPECT_GE(ramp.t_peak, tt / 2);
+  EXPECT_LE(ramp.t_peak, tt / 2 + lag_bound_s);
+  // Snapped, the hand is thrown at the servo's and the joint limits' pace instead.
+  EXPECT_GT(snap.speed_peak, 2 * v_peak);
+  // Arrived, within the arm IK's 1 mm convergence (q_d and X_d agree to that).
+  EXPECT_NEAR(ramp.moved, dx, 1e-3);
 }
 
 TEST(UpperBodyCoupled, YieldsToAPushThenReturns) {

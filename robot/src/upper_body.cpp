@@ -44,12 +44,6 @@ void checkEncoderSize(std::size_t n, const char* who) {
                                 " joints, got " + std::to_string(n));
 }
 
-/// s(tau) = 3 tau^2 - 2 tau^3 on [0, 1]: zero slope at both ends, s(1/2) = 1/2.
-double smoothstep(double tau) {
-  tau = std::clamp(tau, 0.0, 1.0);
-  return tau * tau * (3.0 - 2.0 * tau);
-}
-
 }  // namespace
 
 const std::array<const char*, kUpperBodyJoints>& upperBodyJointNames() {
@@ -157,6 +151,20 @@ void UpperBodyParams::validate() const {
   }
 }
 
+// ---- the transition law -------------------------------------------------------------------
+
+double transitionFraction(double elapsed_s, double transition_s) {
+  if (transition_s <= 0) return elapsed_s >= 0 ? 1.0 : 0.0;
+  const double tau = std::clamp(elapsed_s / transition_s, 0.0, 1.0);
+  return tau * tau * (3.0 - 2.0 * tau);
+}
+
+double transitionRate(double elapsed_s, double transition_s) {
+  if (transition_s <= 0 || elapsed_s <= 0 || elapsed_s >= transition_s) return 0.0;
+  const double tau = elapsed_s / transition_s;
+  return 6.0 * tau * (1.0 - tau) / transition_s;
+}
+
 // ---- GainRamp -----------------------------------------------------------------------------
 
 GainRamp::GainRamp(double value, double transition_s)
@@ -172,8 +180,8 @@ void GainRamp::setTarget(double target, double t) {
 }
 
 double GainRamp::value(double t) const {
-  if (transition_s_ <= 0) return t >= t0_ ? target_ : start_;
-  return start_ + (target_ - start_) * smoothstep((t - t0_) / transition_s_);
+  const double s = transitionFraction(t - t0_, transition_s_);
+  return s >= 1.0 ? target_ : start_ + (target_ - start_) * s;  // settled: the target exactly
 }
 
 // ---- UpperBodyController ------------------------------------------------------------------

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "duet/input_error.h"
 #include "duet/multibody/eigen_simtk.h"
 
 namespace duet::robot {
@@ -17,6 +18,26 @@ bool isAncestor(const SimTK::SimbodyMatterSubsystem& matter, SimTK::MobilizedBod
        b = matter.getMobilizedBody(b).getParentMobilizedBody().getMobilizedBodyIndex())
     if (b == joint_body) return true;
   return false;
+}
+
+/// The hands' current poses and the current joint positions: targets that ask for no motion.
+UpperBodyTargets currentTargets(const Robot& robot, const SimTK::State& s) {
+  UpperBodyTargets t;
+  t.q_d = gatherUpperBody(robot.getJointPositions(s));
+  for (int side = 0; side < 2; ++side) t.X_d[side] = calcHandKinematics(robot, s, side).X_BH;
+  return t;
+}
+
+bool sameTargets(const UpperBodyTargets& a, const UpperBodyTargets& b) {
+  for (std::size_t h = 0; h < 2; ++h)
+    if (a.X_d[h].matrix() != b.X_d[h].matrix() || a.F_app[h] != b.F_app[h]) return false;
+  return a.q_d == b.q_d;
+}
+
+/// Rotation vector of R_b R_a^T (base frame): slerp from a to b turns about it.
+Eigen::Vector3d rotationBetween(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b) {
+  const Eigen::AngleAxisd aa(Eigen::Matrix3d(R_b * R_a.transpose()));
+  return aa.angle() * aa.axis();
 }
 
 }  // namespace
@@ -86,14 +107,65 @@ const Vector6d& WrenchLowPass::filter(const Vector6d& x) {
   return y_;
 }
 
+// ---- TargetRamp ---------------------------------------------------------------------------
+
+TargetRamp::TargetRamp(const UpperBodyTargets& targets, double transition_s)
+    : start_(targets), goal_(targets), transition_s_(transition_s) {
+  requireFinite("controller.transition_s", transition_s);
+  if (transition_s < 0) failInput("controller.transition_s", formatNumber(transition_s) + " must be >= 0");
+}
+
+void TargetRamp::setGoal(const UpperBodyTargets& goal, double t) {
+  if (sameTargets(goal, goal_)) return;
+  start_ = commanded(t);  // continuous in value: the new transition leaves from where it is
+  goal_ = goal;
+  t0_ = t;
+  for (std::size_t h = 0; h < 2; ++h)
+    rotation_[h] = rotationBetween(start_.X_d[h].linear(), goal_.X_d[h].linear());
+}
+
+UpperBodyTargets TargetRamp::commanded(double t) const {
+  const double s = transitionFraction(t - t0_, transition_s_);
+  if (s >= 1.0) return goal_;
+  if (s <= 0.0) return start_;
+  UpperBodyTargets c;
+  for (std::size_t h = 0; h < 2; ++h) {
+    const Eigen::Quaterniond q0(start_.X_d[h].linear()), q1(goal_.X_d[h].linear());
+    c.X_d[h].linear() = q0.slerp(s, q1).toRotationMatrix();
+    c.X_d[h].translation() =
+        start_.X_d[h].translation() + s * (goal_.X_d[h].translation() - start_.X_d[h].translation());
+    c.F_app[h] = start_.F_app[h] + s * (goal_.F_app[h] - start_.F_app[h]);
+  }
+  c.q_d = start_.q_d + s * (goal_.q_d - start_.q_d);
+  return c;
+}
+
+UpperBodyTargetRates TargetRamp::rates(double t) const {
+  const double ds = transitionRate(t - t0_, transition_s_);
+  UpperBodyTargetRates r;
+  for (std::size_t h = 0; h < 2; ++h) {
+    r.V_d[h].head<3>() = ds * (goal_.X_d[h].translation() - start_.X_d[h].translation());
+    r.V_d[h].tail<3>() = ds * rotation_[h];
+  }
+  r.qdot_d = ds * (goal_.q_d - start_.q_d);
+  return r;
+}
+
+// ---- UpperBodyTask --------------------------------------------------------------------------
+
 UpperBodyTask::UpperBodyTask(const Robot& robot, UpperBodyParams params, const SimTK::State& s,
                              double control_period_s)
     : robot_(robot),
       controller_(std::move(params), gatherUpperBody(robot.getJointPositions(s)), control_period_s),
+      targets_(currentTargets(robot, s)),
+      ramp_(targets_, controller_.params().transition_s),
+      commanded_(targets_),
       lowpass_{WrenchLowPass(controller_.params().ft_lowpass_hz, control_period_s),
-               WrenchLowPass(controller_.params().ft_lowpass_hz, control_period_s)} {
-  targets_.q_d = gatherUpperBody(robot.getJointPositions(s));
-  for (int side = 0; side < 2; ++side) targets_.X_d[side] = calcHandKinematics(robot, s, side).X_BH;
+               WrenchLowPass(controller_.params().ft_lowpass_hz, control_period_s)} {}
+
+void UpperBodyTask::setTargets(const UpperBodyTargets& targets, double t) {
+  targets_ = targets;
+  ramp_.setGoal(targets_, t);
 }
 
 void UpperBodyTask::update(const SimTK::State& s, const RobotSensors& sensors,
@@ -102,19 +174,22 @@ void UpperBodyTask::update(const SimTK::State& s, const RobotSensors& sensors,
                                       lowpass_[1].filter(calcHandWrench(robot_, s, sensors, 1))};
   std::array<Vector6d, 2> F_m = F_raw;
   tare(sensors.t, F_m);
+  ramp_.setGoal(targets_, sensors.t);  // a change made through updTargets() starts now
+  commanded_ = ramp_.commanded(sensors.t);
+  const UpperBodyTargetRates rates = ramp_.rates(sensors.t);
   std::array<HandInput, 2> in;
-  for (int side = 0; side < 2; ++side) {
-    const HandKinematics k = calcHandKinematics(robot_, s, side);
+  for (std::size_t side = 0; side < 2; ++side) {
+    const HandKinematics k = calcHandKinematics(robot_, s, int(side));
     in[side].F_raw = F_raw[side];
     in[side].F_m = F_m[side];
-    in[side].X_err = calcPoseError(k.X_BH, targets_.X_d[side]);
-    in[side].V_err = k.V_BH;  // the targets are held still between ticks
-    in[side].F_app = targets_.F_app[side];
+    in[side].X_err = calcPoseError(k.X_BH, commanded_.X_d[side]);
+    in[side].V_err = k.V_BH - rates.V_d[side];
+    in[side].F_app = commanded_.F_app[side];
     in[side].J = k.J;
     position_error_[side] = in[side].X_err.head<3>().norm();
   }
   const UpperBodyVector q = gatherUpperBody(sensors.q), qdot = gatherUpperBody(sensors.qdot);
-  controller_.step(sensors.t, in, q - targets_.q_d, qdot);
+  controller_.step(sensors.t, in, q - commanded_.q_d, qdot - rates.qdot_d);
   scatterUpperBody(controller_.qCommand(), q_c);
   scatterUpperBody(controller_.dqCommand(), qdot_c);
 }

@@ -72,6 +72,16 @@ struct UpperBodyParams {
   void validate() const;
 };
 
+/// The transition law of every gradual change (method.md §3, "no step changes"): the fraction
+/// of the way from the old value to the new one at `elapsed_s` (s) after the change, the
+/// smoothstep s(tau) = 3 tau^2 - 2 tau^3 with tau = elapsed_s / transition_s clamped to [0, 1]
+/// (zero slope at both ends, s(1/2) = 1/2). transition_s = 0 is a step: 0 before the change,
+/// 1 from it on. GainRamp and the upper-body targets (TargetRamp) both move along it.
+double transitionFraction(double elapsed_s, double transition_s);
+/// d/dt of transitionFraction (1/s): 6 tau (1 - tau) / transition_s inside the transition, 0
+/// outside it and for a step. Peak 1.5 / transition_s at tau = 1/2.
+double transitionRate(double elapsed_s, double transition_s);
+
 /// One gain's gradual change. When the target changes, the value moves from its current value
 /// to the new target along the smoothstep s(tau) = 3 tau^2 - 2 tau^3, tau = (t - t0) / t_t
 /// clamped to [0, 1]: start at t0, the midpoint at t0 + t_t/2, the target from t0 + t_t on.
