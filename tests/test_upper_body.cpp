@@ -452,8 +452,8 @@ TEST(UpperBodyController, AppliedWrenchReleasesItsAxes) {
   const UpperBodyParams p = UpperBodyParams::reemcDefaults();
   UpperBodyController c(p, midPosture(), kPeriod);
   Hands h = idleHands();
-  h[0].F_app = vec6(1.5, -1.5, 0, 0, 0, 0);  // HW, diagonal step
-  h[0].X_err = Vector6d::Ones();              // so that F_imp = -effective K_PT
+  h[0].F_app = h[0].F_app_goal = vec6(1.5, -1.5, 0, 0, 0, 0);  // HW, diagonal step
+  h[0].X_err = Vector6d::Ones();  // so that F_imp = -effective K_PT
   c.step(0.0, h, kZero, kZero);
   c.step(0.25, h, kZero, kZero);
   EXPECT_NEAR(c.status().hand[0].K_scale[0], 0.5, kTol);  // ramping
@@ -471,6 +471,29 @@ TEST(UpperBodyController, AppliedWrenchReleasesItsAxes) {
   expectNear(c.status().hand[0].F_imp, -vec6(0, 0, 2, 0.5, 0.5, 0.5), "F_imp (K_DT)");
   // G_J^i stays I: no measured contact.
   EXPECT_EQ(c.status().G_Ji, UpperBodyVector::Ones());
+}
+
+// The cue decides the released axes, not the wrench on its way there: when the cue ends
+// (F_app_goal = 0) the gains start back at once while F_app is still ramping down, and a cue's
+// onset releases them while F_app is still zero.
+TEST(UpperBodyController, AppliedWrenchReleaseFollowsTheCue) {
+  const UpperBodyParams p = UpperBodyParams::reemcDefaults();
+  const double tt = p.transition_s;
+  UpperBodyController c(p, midPosture(), kPeriod);
+  Hands h = idleHands();
+  h[0].F_app_goal = vec6(0, 1.5, 0, 0, 0, 0);  // onset: F_app itself still 0
+  c.step(0.0, h, kZero, kZero);
+  c.step(tt / 2, h, kZero, kZero);
+  EXPECT_NEAR(c.status().hand[0].K_scale[1], 0.5, kTol);
+  c.step(tt, h, kZero, kZero);
+  EXPECT_NEAR(c.status().hand[0].K_scale[1], 0.0, kTol);
+  h[0].F_app = vec6(0, 1.0, 0, 0, 0, 0);  // the end: the goal is 0, F_app on its way down
+  h[0].F_app_goal.setZero();
+  c.step(2.0, h, kZero, kZero);
+  c.step(2.0 + tt / 2, h, kZero, kZero);
+  EXPECT_NEAR(c.status().hand[0].K_scale[1], 0.5, kTol);
+  EXPECT_NEAR(c.status().hand[0].F_d[1], 1.0, kTol);  // F_app still enters F_d
+  EXPECT_NEAR(c.status().hand[0].K_scale[0], 1.0, kTol);  // the other axes never changed
 }
 
 // ---- joint space ----

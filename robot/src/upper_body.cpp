@@ -215,8 +215,9 @@ void UpperBodyController::requireFiniteInputs(double t, const std::array<HandInp
   for (std::size_t h = 0; h < 2; ++h) {
     const HandInput& in = hands[h];
     if (!in.F_m.allFinite() || !in.F_raw.allFinite()) bad(std::string(side[h]) + " F_m or F_raw");
-    if (!(in.X_err.allFinite() && in.V_err.allFinite() && in.F_app.allFinite() && in.J.allFinite()))
-      bad(std::string(side[h]) + " hand input (X_err, V_err, F_app or J)");
+    if (!(in.X_err.allFinite() && in.V_err.allFinite() && in.F_app.allFinite() &&
+          in.F_app_goal.allFinite() && in.J.allFinite()))
+      bad(std::string(side[h]) + " hand input (X_err, V_err, F_app, F_app_goal or J)");
   }
   if (!q_tilde.allFinite() || !qdot_tilde.allFinite()) bad("q_tilde or qdot_tilde");
 }
@@ -229,8 +230,9 @@ void UpperBodyController::updateHand(int h, const HandInput& in, double t) {
   HandStatus& s = status_.hand[std::size_t(h)];
   for (int i = 0; i < 6; ++i) {
     // Impedance is released while admittance is in charge (contact) and on the axes the
-    // applied wrench drives, so that neither is fought by the pull back to X_d.
-    const bool release = s.above_eps || in.F_app[i] != 0.0;
+    // applied wrench drives (the cue's, F_app_goal), so that neither is fought by the pull
+    // back to X_d.
+    const bool release = s.above_eps || in.F_app_goal[i] != 0.0;
     GainRamp& ramp = k_ramp_[std::size_t(h)][std::size_t(i)];
     ramp.setTarget(release ? 0.0 : 1.0, t);
     s.K_scale[i] = ramp.value(t);

@@ -185,6 +185,7 @@ void UpperBodyTask::update(const SimTK::State& s, const RobotSensors& sensors,
     in[side].X_err = calcPoseError(k.X_BH, commanded_.X_d[side]);
     in[side].V_err = k.V_BH - rates.V_d[side];
     in[side].F_app = commanded_.F_app[side];
+    in[side].F_app_goal = ramp_.goal().F_app[side];
     in[side].J = k.J;
     position_error_[side] = in[side].X_err.head<3>().norm();
   }

@@ -113,6 +113,11 @@ struct HandInput {
   Vector6d X_err = Vector6d::Zero();   ///< X - X_d: [p - p_d (m); rotation vector of R R_d^T (rad)]
   Vector6d V_err = Vector6d::Zero();   ///< Xdot - Xdot_d: [v - v_d (m/s); w - w_d (rad/s)]
   Vector6d F_app = Vector6d::Zero();   ///< actively applied wrench, the HW cue (N, N m)
+  /// The wrench the cue asks for, which F_app moves to over t_t (TargetRamp); equal to F_app
+  /// when F_app is held. Its non-zero axes are the ones "where F^app is non-zero" (method.md
+  /// §3) and release the impedance: the gains start back when the cue ends, together with
+  /// F_app's own transition, not t_t later when F_app reaches zero.
+  Vector6d F_app_goal = Vector6d::Zero();
   HandJacobian J = HandJacobian::Zero();
 };
 
