@@ -72,6 +72,16 @@ struct UpperBodyParams {
   void validate() const;
 };
 
+/// The transition law of every gradual change (method.md §3, "no step changes"): the fraction
+/// of the way from the old value to the new one at `elapsed_s` (s) after the change, the
+/// smoothstep s(tau) = 3 tau^2 - 2 tau^3 with tau = elapsed_s / transition_s clamped to [0, 1]
+/// (zero slope at both ends, s(1/2) = 1/2). transition_s = 0 is a step: 0 before the change,
+/// 1 from it on. GainRamp and the upper-body targets (TargetRamp) both move along it.
+double transitionFraction(double elapsed_s, double transition_s);
+/// d/dt of transitionFraction (1/s): 6 tau (1 - tau) / transition_s inside the transition, 0
+/// outside it and for a step. Peak 1.5 / transition_s at tau = 1/2.
+double transitionRate(double elapsed_s, double transition_s);
+
 /// One gain's gradual change. When the target changes, the value moves from its current value
 /// to the new target along the smoothstep s(tau) = 3 tau^2 - 2 tau^3, tau = (t - t0) / t_t
 /// clamped to [0, 1]: start at t0, the midpoint at t0 + t_t/2, the target from t0 + t_t on.
@@ -103,6 +113,11 @@ struct HandInput {
   Vector6d X_err = Vector6d::Zero();   ///< X - X_d: [p - p_d (m); rotation vector of R R_d^T (rad)]
   Vector6d V_err = Vector6d::Zero();   ///< Xdot - Xdot_d: [v - v_d (m/s); w - w_d (rad/s)]
   Vector6d F_app = Vector6d::Zero();   ///< actively applied wrench, the HW cue (N, N m)
+  /// The wrench the cue asks for, which F_app moves to over t_t (TargetRamp); equal to F_app
+  /// when F_app is held. Its non-zero axes are the ones "where F^app is non-zero" (method.md
+  /// §3) and release the impedance: the gains start back when the cue ends, together with
+  /// F_app's own transition, not t_t later when F_app reaches zero.
+  Vector6d F_app_goal = Vector6d::Zero();
   HandJacobian J = HandJacobian::Zero();
 };
 
