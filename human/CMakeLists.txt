@@ -5,6 +5,7 @@ add_library(duet_human
   src/kinematics.cpp
   src/balance.cpp
   src/perception.cpp
+  src/speech.cpp
   src/follower.cpp)
 add_library(duet::human ALIAS duet_human)
 target_include_directories(duet_human PUBLIC

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
+#include <limits>
 
 #include "duet/constants.h"
 #include "duet/coupling/human_partner.h"
@@ -11,6 +13,7 @@
 #include "duet/human/follower.h"
 #include "duet/human/kinematics.h"
 #include "duet/human/perception.h"
+#include "duet/human/speech.h"
 #include "duet/multibody/builder.h"
 #include "duet/robot/footsteps.h"
 #include "duet/multibody/urdf_model.h"
@@ -18,6 +21,7 @@
 namespace {
 
 using namespace duet;
+constexpr double kPi = 3.141592653589793;
 
 human::BalanceController makeBalance(human::BalanceParams p = {}) {
   human::SoleShape sole;
@@ -201,6 +205,235 @@ TEST(FollowerPerception, CountsRobotLandingsAfterADeparture) {
   // At rest (< 1 cm/s) within a few ms of the step's end: the smoothstep's speed falls below
   // 1 cm/s 1.5% of its duration (9 ms) before it.
   EXPECT_NEAR(t_rest, 1.6, 0.012);
+}
+
+// Speech (human/speech.h). The follower hears what the robot says (robot::boxStepTable()'s
+// count words and SD phrases) through its own lexicon, in its own frame.
+
+/// One sentence heard at 2 s for 1 s by a follower facing `yaw`; its percept (none: empty).
+std::vector<human::Percept> hearSentence(const std::string& words, double yaw, human::PerceptionParams p = {},
+                                         double familiarity = 1) {
+  p.attend_after_s = 0;
+  p.audio.delay_sd_s = 0;
+  human::Perception per(p, coupling::followerBoxStep(), 11);
+  per.setHeading(yaw);
+  per.setFamiliarity(familiarity);
+  per.hear({2.0, 1.0, words});
+  return per.takePercepts(1e9);
+}
+
+// Each SD phrase names its own pattern step only for a follower facing the robot (-x, yaw pi):
+// likelihood 1 there, speech_error_rate elsewhere. Facing +x, the same words name the mirrored
+// step (forward/back and left/right swapped: box step k <-> k + 3), so the frame is the
+// follower's own, not a constant.
+TEST(FollowerSpeech, EachDescriptionNamesItsOwnStepInTheFollowersFrame) {
+  human::PerceptionParams p;
+  p.speech_error_rate = 0;  // no mishearing: the likelihood is the closed form
+  const double e = 0.02;    // for the closed form's "others"
+  const auto& table = robot::boxStepTable();
+  for (int facing = 0; facing < 2; ++facing) {
+    const double yaw = facing == 0 ? kPi : 0.0;
+    for (std::size_t k = 0; k < table.size(); ++k) {
+      const std::size_t named = facing == 0 ? k : (k + 3) % 6;
+      std::vector<human::Word> dirs;
+      for (const std::string& w : human::splitWords(table[k].follower_phrase))
+        if (auto word = human::lookUpWord(w)) dirs.push_back(*word);
+      const auto l = human::calcDescriptionLikelihood(dirs, coupling::followerBoxStep(),
+                                                      Eigen::Vector2d(std::cos(yaw), std::sin(yaw)), e);
+      const auto heard = hearSentence(table[k].follower_phrase, yaw, p);
+      ASSERT_EQ(heard.size(), 1u) << table[k].follower_phrase;
+      for (std::size_t h = 0; h < 6; ++h) {
+        EXPECT_EQ(l[h], h == named ? 1.0 : e) << table[k].follower_phrase << " facing " << yaw << " step " << h;
+        EXPECT_EQ(heard[0].likelihood[h], h == named ? 1.0 : 0.0) << table[k].follower_phrase;
+      }
+    }
+  }
+}
+
+// Case, punctuation and function words carry nothing; the words are spread evenly over the
+// sentence and the percept's stimulus is the end of the last content word, its arrival that
+// plus the audio delay; a sentence without a content word gives no percept.
+TEST(FollowerSpeech, TheLastContentWordTimesThePercept) {
+  EXPECT_EQ(human::splitWords("One. Step BACK, and left!"),
+            (std::vector<std::string>{"one", "step", "back", "and", "left"}));
+  EXPECT_FALSE(human::lookUpWord("step"));
+  EXPECT_FALSE(human::lookUpWord("and"));
+  ASSERT_TRUE(human::lookUpWord("Backward"));
+  EXPECT_TRUE(*human::lookUpWord("Backward") == *human::lookUpWord("back"));
+  human::PerceptionParams p;
+  const auto a = hearSentence("Three, and step", kPi, p);  // the content word is the first of 3
+  ASSERT_EQ(a.size(), 1u);
+  EXPECT_NEAR(a[0].t_stimulus, 2.0 + 1.0 / 3, 1e-12);
+  EXPECT_NEAR(a[0].t - a[0].t_stimulus, p.audio.delay_s, 1e-12);
+  const auto b = hearSentence("One. Step back", kPi, p);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_NEAR(b[0].t_stimulus, 3.0, 1e-12);
+  EXPECT_TRUE(hearSentence("Step and step.", kPi, p).empty());
+  EXPECT_TRUE(hearSentence("", kPi, p).empty());
+}
+
+// A count names its pattern step only to someone who knows the pattern: flat at familiarity 0,
+// at 1 the step's likelihood 1 and the others' speech_error_rate.
+TEST(FollowerSpeech, ACountTellsAsMuchAsTheFollowerKnowsThePattern) {
+  human::PerceptionParams p;
+  p.speech_error_rate = 0.02;
+  for (double f : {0.0, 0.5, 1.0}) {
+    const auto l = human::calcCountLikelihood(3, 6, f, p.speech_error_rate);
+    for (std::size_t h = 0; h < 6; ++h)
+      EXPECT_NEAR(l[h], h == 2 ? 1.0 : 1 - (1 - p.speech_error_rate) * f, 1e-15) << f;
+  }
+  p.speech_error_rate = 0;  // the percept without mishearing
+  const auto flat = hearSentence("Three", kPi, p, 0.0);
+  ASSERT_EQ(flat.size(), 1u);
+  for (double v : flat[0].likelihood) EXPECT_EQ(v, 1.0);
+  const auto sharp = hearSentence("Three", kPi, p, 1.0);
+  ASSERT_EQ(sharp.size(), 1u);
+  for (std::size_t h = 0; h < 6; ++h) EXPECT_EQ(sharp[0].likelihood[h], h == 2 ? 1.0 : 0.0);
+}
+
+// Mishearing acts on words within their closed set: over N sentences, a count is heard as
+// another count, and "back" as "forward", at speech_error_rate (binomial, within 4 SD: a false
+// failure once in ~16000 runs), and never as a word outside its set.
+TEST(FollowerSpeech, MishearingStaysInTheWordsSetAtItsRate) {
+  human::PerceptionParams p;
+  p.attend_after_s = 0;
+  p.speech_error_rate = 0.1;  // high enough for a tight check in N sentences
+  const int N = 20000;
+  human::Perception per(p, coupling::followerBoxStep(), 3);
+  per.setHeading(kPi);
+  per.setFamiliarity(1);
+  std::array<int, 6> counts{};  // the step each heard "Three" names
+  std::array<int, 6> backs{};   // the step each heard "Step back" names
+  for (int i = 0; i < N; ++i) {
+    per.hear({10.0 * i, 1.0, "Three"});
+    per.hear({10.0 * i + 5, 1.0, "Step back"});
+    const auto heard = per.takePercepts(1e9);
+    ASSERT_EQ(heard.size(), 2u);
+    for (int j = 0; j < 2; ++j) {
+      const auto& l = heard[std::size_t(j)].likelihood;
+      ASSERT_EQ(std::count(l.begin(), l.end(), 1.0), 1);  // one step named: a word of the set
+      (j == 0 ? counts : backs)[std::size_t(std::max_element(l.begin(), l.end()) - l.begin())]++;
+    }
+  }
+  const double e = p.speech_error_rate, sd = std::sqrt(N * e * (1 - e));
+  EXPECT_NEAR(N - counts[2], N * e, 4 * sd);
+  for (std::size_t h = 0; h < 6; ++h) {  // the other five counts alike
+    if (h != 2) EXPECT_NEAR(counts[h], N * e / 5, 4 * std::sqrt(N * e / 5 * (1 - e / 5))) << h;
+  }
+  EXPECT_NEAR(backs[3], N * e, 4 * sd);  // "forward": box step 4
+  EXPECT_EQ(backs[0] + backs[3], N);     // only back or forward
+}
+
+// The follower in isolation: its controller fed hand-made world cues (no simulation), the
+// measured COM its own plan's, standing facing the robot (-x) as the co-simulation places it.
+struct LoneFollower {
+  explicit LoneFollower(human::FollowerParams p = {}) : body(human::HumanBody::build({1.70, 65, human::Sex::Female})) {
+    p.perception.attend_after_s = 0;
+    const auto names = human::revoluteJoints(body);
+    X_WP.linear() = Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    X_WP.translation() << 0.7, 0, 0.9;
+    com = Eigen::Vector3d(0.7, 0, 0.85);
+    p.balance.com_height_m = com.z();
+    follower = std::make_unique<human::Follower>(
+        body, p, coupling::followerBoxStep(), 5, Eigen::VectorXd::Zero(int(names.size())),
+        std::array<human::FootPose, 2>{human::FootPose{{0.7, -0.1}, kPi}, human::FootPose{{0.7, 0.1}, kPi}}, com, X_WP);
+    cues.follower_left = Eigen::Vector2d(0, -1);
+    cues.robot_feet = {Eigen::Vector2d(0, 0.1), Eigen::Vector2d(0, -0.1)};
+  }
+  /// One 2-ms tick at t with `cues`; its events are appended to `events`.
+  void tick(double t) {
+    human::FollowerInput in;
+    in.t = t;
+    in.q = Eigen::VectorXd::Zero(int(human::revoluteJoints(body).size()));
+    in.X_W_pelvis = X_WP;
+    in.com = com;
+    in.cues = cues;
+    const auto out = follower->update(in, 2e-3);
+    com.head<2>() = out.balance.com;
+    events.insert(events.end(), out.events.begin(), out.events.end());
+  }
+  const human::FollowerEvent* find(human::FollowerEventKind k) const {
+    for (const auto& e : events)
+      if (e.kind == k) return &e;
+    return nullptr;
+  }
+  human::HumanBody body;
+  Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d com;
+  std::unique_ptr<human::Follower> follower;
+  human::WorldCues cues;
+  std::vector<human::FollowerEvent> events;
+};
+
+// With human.audio off the follower perceives no sentence, so a hand cue still starts its step
+// (a sentence it did not hear used to mark the robot as speaking before its steps, and hand cues
+// then started none). With audio on, the same sentence's percept starts it instead.
+TEST(FollowerSpeech, UnheardSpeechLeavesHandCuesToStartTheStep) {
+  for (bool audio : {false, true}) {
+    human::FollowerParams p;
+    p.perception.audio.enabled = audio;
+    LoneFollower f(p);
+    for (int k = 0; k <= 1000; ++k) {
+      const double t = k * 2e-3;
+      if (k == 100) f.follower->hear({t, 0.5, "One"});
+      // From 0.5 s the follower's left hand is pushed 2 cm towards its right (a hand cue).
+      const double s = t >= 0.5 ? 0.02 : 0.0;
+      f.cues.hand_offset[0] = Eigen::Vector2d(0.35, -0.23 + s);
+      f.cues.hand_offset[1] = Eigen::Vector2d(0.35, 0.23);
+      f.tick(t);
+    }
+    const auto* d = f.find(human::FollowerEventKind::Decision);
+    ASSERT_NE(d, nullptr) << audio;
+    EXPECT_EQ(d->channel, audio ? human::PerceptChannel::Audio : human::PerceptChannel::Displacement);
+    // Hesitation's start: the first percept of the window (the hand cue: 0.5 s + hold + delay).
+    const auto& pp = p.perception;
+    EXPECT_NEAR(d->first_percept_t, 0.5 + pp.haptic_hold_s + pp.displacement.delay_s, 3e-3 + 4 * pp.displacement.delay_sd_s);
+    EXPECT_LE(d->first_percept_t, d->t);
+  }
+}
+
+// Review: the follower's belief in a step it took, with the evidence about the robot's step
+// that arrived after it committed (confidence = P(correct | evidence), Pouget, Drugowitsch &
+// Kepecs 2016). The robot's base sways over its left foot (its right foot will step: box steps
+// 2, 4 or 6); the follower takes step 2 (the first of those; it expected step 1, so it waits).
+// Once it has committed, the robot's right foot is seen moving: along step 2's displacement its
+// review rises above its commit posterior; moving +x (box step 1, its left foot's step; the
+// follower stepped wrong) it falls (on errors confidence falls as evidence strengthens,
+// Sanders, Hangya & Kepecs 2016).
+TEST(FollowerReview, LaterEvidenceRaisesARightStepAndLowersAWrongOne) {
+  const auto pattern = coupling::followerBoxStep();
+  for (bool right : {true, false}) {
+    LoneFollower f;
+    const Eigen::Vector2d move = right ? pattern[1].displacement : pattern[0].displacement;
+    const int foot = right ? 1 : 0;  // the robot foot seen moving
+    double t_commit = -1;
+    for (int k = 0; k <= 1500; ++k) {
+      const double t = k * 2e-3;
+      f.cues.robot_base_offset = Eigen::Vector2d(0, t >= 0.3 ? 0.03 : 0.0);
+      if (t_commit < 0 && f.find(human::FollowerEventKind::Commit)) t_commit = t;
+      const double s = t_commit < 0 ? 0 : std::clamp((t - t_commit) / 0.5, 0.0, 1.0);
+      f.cues.robot_feet[std::size_t(foot)] = Eigen::Vector2d(0, foot == 0 ? 0.1 : -0.1) + s * move;
+      f.tick(t);
+    }
+    EXPECT_EQ(f.find(human::FollowerEventKind::Review), nullptr);  // one step: reviewed at the end
+    const auto last = f.follower->finish(3.0);
+    ASSERT_EQ(last.size(), 1u);
+    const auto* commit = f.find(human::FollowerEventKind::Commit);
+    ASSERT_NE(commit, nullptr);
+    EXPECT_EQ(commit->step, 1);  // box step 2
+    const auto& review = last[0];
+    EXPECT_EQ(review.kind, human::FollowerEventKind::Review);
+    EXPECT_EQ(review.step, commit->step);
+    EXPECT_EQ(review.t, 3.0);
+    if (right) {
+      EXPECT_GT(review.confidence, commit->confidence);
+    } else {
+      EXPECT_LT(review.confidence, commit->confidence);
+    }
+    std::cout << (right ? "right" : "wrong") << " step: commit " << commit->confidence << ", review "
+              << review.confidence << "\n";
+    EXPECT_TRUE(f.follower->finish(3.1).empty());  // reviewed once
+  }
 }
 
 TEST(FollowerDecision, FamiliarityGrowsTowardsOneAndSharpensThePrior) {

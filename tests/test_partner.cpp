@@ -393,3 +393,50 @@ TEST(Partner, AHandCueIsFeltAndTheAblationRemovesIt) {
 }
 
 }  // namespace
+
+namespace {
+
+int countEvents(const experiments::TrialResult& r, experiments::EventKind k) {
+  int n = 0;
+  for (const auto& e : r.events) n += e.kind == k && e.actor == experiments::Actor::Human;
+  return n;
+}
+
+// Speech as words (human/speech.h): in an 8-s SD trial the follower understands the robot's
+// phrases in its own frame and answers the robot's steps, each with its pattern step and foot
+// (the robot may be mid-step at the end: one unanswered allowed); each committed step is
+// reviewed once (at the next commit or at the trial's end), a posterior in (0, 1], in time order.
+TEST(Partner, UnderstandsSpokenDescriptionsAndReviewsItsSteps) {
+  const auto r = runTrial("SD", {{"trial.duration_s", "8"}});
+  ASSERT_TRUE(r.follower.present);
+  EXPECT_FALSE(r.follower.fell);
+  EXPECT_EQ(r.follower.wrong_steps, 0);
+  EXPECT_GE(rightSteps(r), r.robot_steps - 1);
+  EXPECT_GT(r.robot_steps, 2);
+  const int commits = countEvents(r, experiments::EventKind::Commit);
+  EXPECT_GT(commits, 0);
+  EXPECT_EQ(countEvents(r, experiments::EventKind::Review), commits);
+  double t_prev = -1;
+  for (const auto& e : r.events) {
+    EXPECT_GE(e.t, t_prev);
+    t_prev = e.t;
+    if (e.kind != experiments::EventKind::Review) continue;
+    EXPECT_GT(e.confidence, 0.0);
+    EXPECT_LE(e.confidence, 1.0);
+  }
+}
+
+// With the follower's hearing off (human.audio=off) it perceives no sentence, so in an HW+SC
+// trial the hand cues start its steps (a sentence it did not hear used to count as the robot
+// speaking first, after which hand cues started no step).
+TEST(Partner, DeafToSpeechTheFollowerStepsOnHandCues) {
+  const auto r = runTrial("HW+SC", {{"trial.duration_s", "8"}, {"human.audio", "off"}});
+  ASSERT_TRUE(r.follower.present);
+  EXPECT_FALSE(r.follower.fell);
+  EXPECT_GT(r.follower.steps, 0);
+  EXPECT_GT(hapticDecisions(r), 0);
+  for (const auto& e : r.events)
+    EXPECT_FALSE(e.kind == experiments::EventKind::Decision && e.channel == human::PerceptChannel::Audio);
+}
+
+}  // namespace

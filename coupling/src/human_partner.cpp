@@ -461,4 +461,11 @@ std::vector<human::FollowerEvent> HumanPartner::takeEvents() {
   return e;
 }
 
+std::vector<human::FollowerEvent> HumanPartner::finish(double t) {
+  std::vector<human::FollowerEvent> e = takeEvents();
+  const std::vector<human::FollowerEvent> last = follower_->finish(t);
+  e.insert(e.end(), last.begin(), last.end());
+  return e;
+}
+
 }  // namespace duet::coupling

@@ -54,6 +54,8 @@ bool FollowerRecorder::tick(double dt, bool sample) {
 }
 
 void FollowerRecorder::finish(const robot::FootstepPlan& plan, double t_end, const std::map<int, double>& cue_onset_s) {
+  // The follower's last events (the review of its last step) before its steps are matched.
+  for (const human::FollowerEvent& e : sim_.updPartner()->finish(t_end)) record(e);
   FollowerFigures& f = r_.follower;
   f.hand = meter_.calcFigures();
   f.rms_arm_effort_Nm = ticks_ ? std::sqrt(effort_sum_sq_ / double(ticks_)) : 0;

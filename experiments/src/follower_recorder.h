@@ -20,7 +20,8 @@ class FollowerRecorder {
   /// `sample`). @return whether the follower fell in this tick.
   bool tick(double dt, bool sample);
 
-  /// The run's end. cue_onset_s: per plan step index, its cue onset (absent: the step's t_start).
+  /// The run's end: records the follower's last events (HumanPartner::finish), then its
+  /// figures and its steps matched to the robot's. cue_onset_s: per plan step index, its cue onset (absent: the step's t_start).
   void finish(const robot::FootstepPlan& plan, double t_end, const std::map<int, double>& cue_onset_s);
 
  private:

@@ -77,12 +77,8 @@ void TrialCues::announceSpeech(const robot::StepCue& c, double t) {
   r_.events.push_back(e);
   coupling::HumanPartner* h = sim_.updPartner();
   if (!h) return;
-  human::SpeechCue heard;
-  heard.t_start = c.speech_start_s;
-  heard.duration_s = c.speech_end_s - c.speech_start_s;
-  if (p_.leading->signals.has(robot::SignalSet::SC)) heard.step_number = c.box_step;
-  if (p_.leading->signals.has(robot::SignalSet::SD)) heard.described_step = c.box_step - 1;
-  h->hear(heard);
+  // The words only: what they mean is the follower's to understand (human/speech.h).
+  h->hear({c.speech_start_s, c.speech_end_s - c.speech_start_s, c.speech});
 }
 
 void TrialCues::stop(double t, int side, double err) {

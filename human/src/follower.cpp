@@ -1,6 +1,7 @@
 #include "duet/human/follower.h"
 
 #include <cmath>
+#include <limits>
 
 #include "duet/input_error.h"
 #include "low_pass.h"
@@ -51,6 +52,7 @@ Follower::Follower(const HumanBody& body, FollowerParams p, std::vector<PatternS
       pattern_(pattern),
       perception_(p.perception, std::move(pattern), seed),
       decision_(p.perception, int(pattern_.size())),
+      review_(decision_),
       balance_([&] {
         BalanceParams b = p.balance;
         b.com_height_m = com.z();
@@ -69,6 +71,7 @@ Follower::Follower(const HumanBody& body, FollowerParams p, std::vector<PatternS
         if (names_[i] == n) leg_index_[side].push_back(int(i));
   pelvis_height_ = X_W_pelvis.translation().z();
   pelvis_yaw_ = yawOf(X_W_pelvis);
+  perception_.setHeading(pelvis_yaw_);  // spoken directions are the follower's own
   pelvis_offset_ = X_W_pelvis.translation().head<2>() - com.head<2>();
   decision_.reset(expected_, familiarity());
 }
@@ -97,23 +100,36 @@ FootPose Follower::stepTarget(int h) const {
   return to;
 }
 
+bool Follower::isAnswered(const Percept& pc, bool& reviewable) {
+  // A percept is evidence for the robot step under way when it happened: the one after the
+  // robot landings seen by then.
+  reviewable = false;
+  if (perception_.seesRobotLandings()) {
+    const int robot_step = perception_.countRobotLandings(pc.t_stimulus) + 1;
+    reviewable = robot_step == steps_;
+    return robot_step <= steps_;
+  }
+  if (pc.channel == PerceptChannel::Sway || pc.channel == PerceptChannel::Torso || pc.channel == PerceptChannel::Audio) {
+    // Without sight of the feet: each robot step shows one weight shift, one torso turn and
+    // one sentence; the k-th belongs to the k-th step (counted on arrival).
+    const int robot_step = ++per_step_seen_[pc.channel];
+    reviewable = robot_step == steps_;
+    return robot_step <= steps_;
+  }
+  reviewable = pc.t_stimulus < window_start_;  // felt before this step's window: the committed step's
+  return reviewable;
+}
+
 void Follower::decide(const FollowerInput& in, FollowerOutput& out) {
   const double t = in.t;
   for (const Percept& pc : perception_.takePercepts(t)) {
-    // A percept is evidence for the robot step under way when it happened: the one after the
-    // robot landings seen by then. One of a step the follower already answered (a follower
-    // ahead of the robot) is not evidence for the next.
-    if (perception_.seesRobotLandings()) {
-      if (perception_.countRobotLandings(pc.t_stimulus) + 1 <= steps_) continue;
-    } else if (pc.channel == PerceptChannel::Sway || pc.channel == PerceptChannel::Torso ||
-               pc.channel == PerceptChannel::Audio) {
-      // Without sight of the feet: each robot step shows one weight shift, one torso turn and
-      // one sentence; the k-th belongs to the k-th step (counted on arrival).
-      if (++per_step_seen_[pc.channel] <= steps_) continue;
-    } else if (pc.t_stimulus < window_start_) {
-      continue;  // felt before this step's window: the committed step's
+    bool reviewable = false;
+    if (isAnswered(pc, reviewable)) {
+      if (reviewable && review_step_ >= 0) review_.add(pc);
+      continue;
     }
     decision_.add(pc);
+    if (std::isnan(first_percept_t_)) first_percept_t_ = pc.t;
     // A torso turn shows where the leader will step, not when: it precedes the step by the
     // cue time (and the speech), so the follower waits for the leader's weight shift, foot,
     // hand cue or spoken count to step with it. A hand cue starts the step unless the leader
@@ -130,20 +146,42 @@ void Follower::decide(const FollowerInput& in, FollowerOutput& out) {
     step_foot_ = pattern_[std::size_t(h)].foot;
     balance_.startStep(step_foot_, stepTarget(h), t);
     stepping_ = true;
-    out.events.push_back({t, FollowerEventKind::Decision, h, step_foot_, decision_.confidence(), go_channel_});
+    out.events.push_back(
+        {t, FollowerEventKind::Decision, h, step_foot_, decision_.confidence(), go_channel_, first_percept_t_});
   }
   if (stepping_) {
     const int h = decision_.bestForFoot(pattern_, step_foot_);
     if (!balance_.retarget(stepTarget(h), t)) {
       // The landing point is fixed now: this step is decided; the next one's evidence starts.
-      out.events.push_back({t, FollowerEventKind::Commit, h, step_foot_, decision_.confidence(), go_channel_});
+      out.events.push_back({t, FollowerEventKind::Commit, h, step_foot_, decision_.posterior(h), go_channel_});
+      startReview(t, h, out);
       expected_ = h + 1;
       ++steps_;
       window_start_ = t;
       decision_.reset(expected_, familiarity());
+      first_percept_t_ = std::numeric_limits<double>::quiet_NaN();
       go_ = stepping_ = false;
     }
   }
+}
+
+void Follower::startReview(double t, int h, FollowerOutput& out) {
+  if (review_step_ >= 0) out.events.push_back(review(t));
+  review_ = decision_;
+  review_step_ = h;
+}
+
+FollowerEvent Follower::review(double t) {
+  FollowerEvent e{t, FollowerEventKind::Review, review_step_, pattern_[std::size_t(review_step_)].foot,
+                  review_.posterior(review_step_), PerceptChannel::None};
+  review_step_ = -1;
+  return e;
+}
+
+std::vector<FollowerEvent> Follower::finish(double t) {
+  std::vector<FollowerEvent> events;
+  if (review_step_ >= 0) events.push_back(review(t));
+  return events;
 }
 
 bool Follower::evidenceSuffices(double t) const {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "duet/human/speech.h"
 #include "duet/input_error.h"
 #include "low_pass.h"
 
@@ -50,11 +51,12 @@ std::vector<double> Perception::directionLikelihood(const Eigen::Vector2d& u, do
   return l;
 }
 
-void Perception::push(Percept p) {
-  if (p.t_stimulus < p_.attend_after_s) return;
+bool Perception::push(Percept p) {
+  if (p.t_stimulus < p_.attend_after_s) return false;
   auto at = std::upper_bound(pending_.begin(), pending_.end(), p.t,
                              [](double t, const Percept& q) { return t < q.t; });
   pending_.insert(at, std::move(p));
+  return true;
 }
 
 void Perception::observe(const WorldCues& w) {
@@ -197,29 +199,42 @@ void Perception::observeSpacing(const WorldCues& w, double dt) {
   spacing_base_ += calcLowPassWeight(dt, p_.spacing_baseline_tau_s) * (spacing - spacing_base_);
 }
 
-void Perception::hear(const SpeechCue& s) {
-  if (!p_.audio.enabled) return;
-  const int n = int(pattern_.size());
+Word Perception::mishear(const Word& w) {
   std::uniform_real_distribution<double> u(0, 1);
-  auto misheard = [&](int h) {
-    if (u(rng_) >= p_.speech_error_rate) return h;
-    std::uniform_int_distribution<int> other(1, n - 1);
-    return (h + other(rng_)) % n;
-  };
-  std::vector<double> l(n, 1.0);
-  if (s.described_step >= 0) {
-    const int h = misheard(s.described_step % n);
-    for (int i = 0; i < n; ++i) l[i] = i == h ? 1.0 : p_.speech_error_rate;
-  } else if (s.step_number > 0) {
-    // A count only helps a follower who knows which step has that number.
-    const int h = misheard((s.step_number - 1) % n);
-    const double other = 1 - (1 - p_.speech_error_rate) * familiarity_;
-    for (int i = 0; i < n; ++i) l[i] = i == h ? 1.0 : other;
-  } else {
-    return;
+  if (u(rng_) >= p_.speech_error_rate) return w;
+  const std::vector<Word> set = confusionSet(w);
+  std::uniform_int_distribution<int> pick(1, int(set.size()));
+  return set[std::size_t(pick(rng_) - 1)];
+}
+
+bool Perception::hear(const SpeechCue& s) {
+  if (!p_.audio.enabled) return false;
+  const std::vector<std::string> words = splitWords(s.words);
+  const int n = int(pattern_.size());
+  std::vector<double> l(std::size_t(n), 1.0);
+  std::vector<Word> directions;
+  int last = -1;  // index of the last content word
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    const std::optional<Word> meant = lookUpWord(words[i]);
+    if (!meant) continue;
+    const Word heard = mishear(*meant);
+    last = int(i);
+    if (heard.kind == Word::Kind::Count) {
+      const auto c = calcCountLikelihood(heard.count, n, familiarity_, p_.speech_error_rate);
+      for (int h = 0; h < n; ++h) l[std::size_t(h)] *= c[std::size_t(h)];
+    } else {
+      directions.push_back(heard);
+    }
   }
-  const double t_end = s.t_start + s.duration_s;
-  push({t_end + delay(p_.audio), t_end, PerceptChannel::Audio, l, 1.0});
+  if (last < 0) return false;
+  if (!directions.empty()) {
+    const Eigen::Vector2d forward(std::cos(heading_), std::sin(heading_));
+    const auto d = calcDescriptionLikelihood(directions, pattern_, forward, p_.speech_error_rate);
+    for (int h = 0; h < n; ++h) l[std::size_t(h)] *= d[std::size_t(h)];
+  }
+  // Words spread evenly over the sentence: the last content word ends at this share of it.
+  const double t_end = s.t_start + s.duration_s * double(last + 1) / double(words.size());
+  return push({t_end + delay(p_.audio), t_end, PerceptChannel::Audio, l, 1.0});
 }
 
 int Perception::countRobotLandings(double t) const {
@@ -263,11 +278,11 @@ int Decision::bestForFoot(const std::vector<PatternStep>& pattern, int foot) con
   return best < 0 ? this->best() : best;
 }
 
-double Decision::confidence() const {
-  const double m = log_post_[best()];
+double Decision::posterior(int h) const {
+  const double m = log_post_[std::size_t(best())];
   double sum = 0;
   for (double l : log_post_) sum += std::exp(l - m);
-  return 1.0 / sum;
+  return std::exp(log_post_[std::size_t(h)] - m) / sum;
 }
 
 double Decision::familiarity(const PerceptionParams& p, double steps) {

@@ -87,8 +87,11 @@ class HumanPartner {
   /// (0 for leg joints); and the gravity-compensation part of them.
   const std::vector<double>& jointTorques() const;
   const std::vector<double>& gravityTorques() const;
-  /// Events since the last call (decisions, lift-offs, landings).
+  /// Events since the last call (decisions, commits, lift-offs, landings, reviews).
   std::vector<human::FollowerEvent> takeEvents();
+  /// The trial's end at t (s): the events since the last takeEvents() and then the follower's
+  /// last ones (Follower::finish: the review of its last step), in time order.
+  std::vector<human::FollowerEvent> finish(double t);
   double mass() const { return built_.mass; }
   /// Pelvis-to-pelvis distance the follower started at (place()): PartnerParams::distance_m,
   /// or closer when the robot's hands were out of reach from there.

@@ -118,12 +118,15 @@ class Follower {
            const Eigen::VectorXd& q_rest, std::array<FootPose, 2> feet, const Eigen::Vector3d& com,
            const Eigen::Isometry3d& X_W_pelvis);
 
+  /// The robot starts a sentence. Only one the follower perceived (audio on, a word it knows)
+  /// counts as the robot speaking before its steps.
   void hear(const SpeechCue& s) {
-    perception_.hear(s);
-    heard_speech_ = true;
+    if (perception_.hear(s)) heard_speech_ = true;
   }
   /// One control tick of length dt.
   FollowerOutput update(const FollowerInput& in, double dt);
+  /// The trial's end at t (s): the Review of the last step committed, if one is pending.
+  std::vector<FollowerEvent> finish(double t);
 
   const FollowerParams& params() const { return p_; }
   const Eigen::VectorXd& restPosture() const { return q_rest_; }
@@ -137,6 +140,14 @@ class Follower {
  private:
   void decide(const FollowerInput& in, FollowerOutput& out);
   bool evidenceSuffices(double t) const;
+  /// Whether percept pc belongs to a step the follower already answered (a follower ahead of
+  /// the robot): it is not evidence for the next. `reviewable`: it belongs to the step
+  /// committed last, whose belief it then updates.
+  bool isAnswered(const Percept& pc, bool& reviewable);
+  /// The step just committed (h) becomes the one under review; the one before is reviewed.
+  void startReview(double t, int h, FollowerOutput& out);
+  /// The Review event of the step under review at t, and none pending after it.
+  FollowerEvent review(double t);
   FootPose stepTarget(int h) const;
 
   FollowerParams p_;
@@ -144,6 +155,11 @@ class Follower {
   std::vector<PatternStep> pattern_;
   Perception perception_;
   Decision decision_;
+  /// The belief in the step committed last (review_step_), with the evidence about that robot
+  /// step that arrived after the commit; reviewed when the next step commits or at finish().
+  Decision review_;
+  int review_step_ = -1;  ///< -1: none pending
+  double first_percept_t_ = std::numeric_limits<double>::quiet_NaN();  ///< this window's, s
   BalanceController balance_;
   std::array<JointChain, 2> legs_;
   std::array<std::vector<int>, 2> leg_index_;  ///< chain joint -> revolute joint index

@@ -17,6 +17,8 @@
 
 namespace duet::human {
 
+struct Word;  // speech.h
+
 /// One step of the pattern as the follower must perform it (box_step.md, follower table).
 struct PatternStep {
   int foot = 0;                                   ///< follower's foot: 0 left, 1 right
@@ -41,11 +43,12 @@ struct WorldCues {
   std::array<Eigen::Vector2d, 2> robot_feet{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};  ///< W, m
 };
 
-/// A sentence the robot starts saying.
+/// A sentence the robot says: its words as spoken (robot::StepCue::speech, e.g. "Three",
+/// "Step back and left", "One. Step back"), from t_start (s) for duration_s (s). What they mean
+/// is the follower's to work out (speech.h).
 struct SpeechCue {
   double t_start = 0, duration_s = 0;
-  int step_number = 0;     ///< 1..6 when it is the step count (SC), else 0
-  int described_step = -1; ///< pattern index the phrase describes (SD), else -1
+  std::string words;
 };
 
 struct ChannelParams {
@@ -74,7 +77,7 @@ struct PerceptionParams {
   /// Nothing is detected before this time: the partners settle into the hold first (the
   /// robot's plan holds still for its first 1.6 s).
   double attend_after_s = 1.0;
-  double speech_error_rate = 0.02;///< a heard step number or phrase taken for another
+  double speech_error_rate = 0.02;///< a heard content word taken for another of its set
   double side_likelihood = 0.3;   ///< likelihood of a step on the other side than felt
   /// ... whose cue would move the hands' spacing the other way than felt; and of one whose cue
   /// is along the arms (forward or back: no lateral push), which tells little.
@@ -112,7 +115,14 @@ class Perception {
 
   /// Feeds the world at t (call once per control tick, t increasing).
   void observe(const WorldCues& w);
-  void hear(const SpeechCue& s);
+  /// Hears a sentence (speech.h's lexicon): each content word, misheard within its closed set
+  /// with probability speech_error_rate, gives evidence; the words are taken as spread evenly
+  /// over the sentence, and the percept's stimulus is the end of the last content word.
+  /// @return whether a percept came of it (false: audio off, no content word, or said
+  /// before attend_after_s).
+  bool hear(const SpeechCue& s);
+  /// The follower's heading (rad, its forward's yaw in W): spoken directions are its own.
+  void setHeading(double yaw) { heading_ = yaw; }
   /// Percepts that reached the decision by t, in order, removed from the queue.
   std::vector<Percept> takePercepts(double t);
   /// Familiarity with the pattern (0..1): how much a heard step count tells.
@@ -147,7 +157,10 @@ class Perception {
   void observeFeet(const WorldCues& w, double dt);
   /// The hands' lateral spacing, (left - right) along the follower's left, m.
   static double calcSpacing(const WorldCues& w);
-  void push(Percept p);
+  /// Queues p by arrival; false (dropped) when it was stimulated before attend_after_s.
+  bool push(Percept p);
+  /// `w`, or with probability speech_error_rate another word of its closed set.
+  Word mishear(const Word& w);
 
   PerceptionParams p_;
   std::vector<PatternStep> pattern_;
@@ -165,6 +178,7 @@ class Perception {
   double t_last_ = 0;
   double familiarity_ = 0;
   bool self_motion_ = false;
+  double heading_ = 0;  ///< rad, the follower's forward in W (setHeading)
   bool armed_force_ = true, armed_torso_ = true, armed_sway_ = true;
   std::array<bool, 2> armed_feet_{true, true};
   std::array<Eigen::Vector2d, 2> feet_rest_, feet_last_;
@@ -181,7 +195,9 @@ class Decision {
   int best() const;
   /// The best among the steps of the pattern that move `foot` (0 left, 1 right).
   int bestForFoot(const std::vector<PatternStep>& pattern, int foot) const;
-  double confidence() const;   ///< posterior of best()
+  double confidence() const { return posterior(best()); }  ///< posterior of best()
+  /// Normalised posterior of step h, P(h | evidence so far).
+  double posterior(int h) const;
   double logPosterior(int h) const { return log_post_[std::size_t(h)]; }  ///< unnormalised
   int expected() const { return expected_; }  ///< reset()'s expected step, in 0..size-1
   int numPercepts() const { return n_; }
