@@ -318,7 +318,8 @@ TEST(FollowerSpeech, MishearingStaysInTheWordsSetAtItsRate) {
   const double e = p.speech_error_rate, sd = std::sqrt(N * e * (1 - e));
   EXPECT_NEAR(N - counts[2], N * e, 4 * sd);
   for (std::size_t h = 0; h < 6; ++h) {  // the other five counts alike
-    if (h != 2) EXPECT_NEAR(counts[h], N * e / 5, 4 * std::sqrt(N * e / 5 * (1 - e / 5))) << h;
+    if (h == 2) continue;
+    EXPECT_NEAR(counts[h], N * e / 5, 4 * std::sqrt(N * e / 5 * (1 - e / 5))) << h;
   }
   EXPECT_NEAR(backs[3], N * e, 4 * sd);  // "forward": box step 4
   EXPECT_EQ(backs[0] + backs[3], N);     // only back or forward

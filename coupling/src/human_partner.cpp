@@ -115,7 +115,6 @@ std::vector<human::PatternStep> followerBoxStep() {
     s.displacement = {row.dx, row.dy};
     const double yaw = robot::calcTorsoYaw(row, 1.0);
     s.torso_yaw_sign = yaw > 0 ? 1 : (yaw < 0 ? -1 : 0);
-    s.phrase = row.follower_phrase;
     steps.push_back(s);
   }
   return steps;

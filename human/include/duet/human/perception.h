@@ -25,7 +25,8 @@ struct PatternStep {
   Eigen::Vector2d displacement = Eigen::Vector2d::Zero();  ///< world, m
   int robot_foot = 0;                             ///< the robot's stepping foot (mirror)
   int torso_yaw_sign = 0;                         ///< sign of the robot's TR yaw for this step
-  std::string phrase;                             ///< what SD says for it
+  // No phrase: what a spoken description means the follower works out from its words and the
+  // step's displacement in its own frame (speech.h), not from a table of sentences.
 };
 
 /// What reaches the follower's senses at time t (true, undelayed values).
