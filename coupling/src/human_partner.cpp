@@ -115,7 +115,6 @@ std::vector<human::PatternStep> followerBoxStep() {
     s.displacement = {row.dx, row.dy};
     const double yaw = robot::calcTorsoYaw(row, 1.0);
     s.torso_yaw_sign = yaw > 0 ? 1 : (yaw < 0 ? -1 : 0);
-    s.phrase = row.follower_phrase;
     steps.push_back(s);
   }
   return steps;
@@ -458,6 +457,13 @@ const std::vector<double>& HumanPartner::gravityTorques() const { return impedan
 std::vector<human::FollowerEvent> HumanPartner::takeEvents() {
   std::vector<human::FollowerEvent> e;
   e.swap(events_);
+  return e;
+}
+
+std::vector<human::FollowerEvent> HumanPartner::finish(double t) {
+  std::vector<human::FollowerEvent> e = takeEvents();
+  const std::vector<human::FollowerEvent> last = follower_->finish(t);
+  e.insert(e.end(), last.begin(), last.end());
   return e;
 }
 
