@@ -111,6 +111,7 @@ constexpr double kRate = 100, kDt = 1 / kRate, kEnd = 6.0;
 // before its lift-off as the second (0.4 s): the hold is [1.0, 1.605) s (from attend_after_s),
 // the stepping time [1.605, 4.605] s.
 constexpr double kLift[3] = {2.005, 3.005, 4.005}, kSwing = 0.6, kHoldEnd = 1.605, kSteppingEnd = 4.605;
+constexpr double kPelvisZ = 0.9;  ///< the follower's pelvis height, m (sets omega of the balance term)
 
 /// A trial with the follower whose every signal is given by the functions (time -> value).
 struct HandBuilt {
@@ -141,6 +142,7 @@ struct HandBuilt {
         f.hand_G[h] = SimTK::Vec3(hand_x(t), h ? -0.2 : 0.2, 1.0);
       }
       f.arm_effort_Nm = effort(t);
+      f.pelvis_z = kPelvisZ;
       f.dcm = SimTK::Vec2(dcm_error(t), 0);
       f.dcm_ref = SimTK::Vec2(0, 0);
       s.follower = f;
@@ -263,14 +265,24 @@ TEST(Metrics, WorkTermIsThePositiveWorkPerStepOverTheHoldCarriedOneStep) {
   EXPECT_NEAR(*c.work.x, 1.0 / 6, 1e-9);
 }
 
-TEST(Metrics, BalanceTermIsTheCapturePointErrorOverTheAnkleStrategysReach) {
+TEST(Metrics, BalanceTermIsTheHandsPushOnTheCapturePointOverTheAnkleStrategysReach) {
+  // Hold: 10 N along +x on each hand. In the stepping time 15 N on each for 0.3 s: an excess of
+  // 10 N (vector sum). Within the 0.2-s ankle-strategy window the capture point drifts by
+  // 10 N x 0.2 s / (m omega), m = 65 kg (TrialParams' default follower), omega = sqrt(g / 0.9 m).
   HandBuilt b;
+  b.force = [](double t) { return t >= 2.3 - 1e-9 && t < 2.6 - 1e-9 ? 15.0 : 10.0; };
   b.dcm_error = [](double t) { return t > 3.0 && t < 3.2 ? 0.01 : 0.001; };
   const ComfortTerms c = *b.metrics().comfort_terms;
+  ASSERT_EQ(b.p.partner.body.mass_kg, 65.0);
+  const double push = 10 * 0.2 / (65 * std::sqrt(9.81 / kPelvisZ));
+  EXPECT_NEAR(*c.hand_push_dcm_m, push, 1e-12);
+  EXPECT_NEAR(*c.balance.x, push / 0.02, 1e-10);
+  // The follower's own tracking error is reported beside it, not scored (it holds the jumps of
+  // its plan at its decisions).
   EXPECT_NEAR(*c.max_dcm_error_m, 0.01, 1e-15);
-  EXPECT_NEAR(*c.balance.x, 0.5, 1e-12);  // 1 cm of the ankles' 2 cm
-  b.dcm_error = [](double) { return 0.0; };  // a result from before the columns existed
-  EXPECT_FALSE(b.metrics().comfort_terms->balance.x);
+  // The hold force itself pushes nothing.
+  b.force = [](double) { return 10.0; };
+  EXPECT_NEAR(*b.metrics().comfort_terms->balance.x, 0.0, 1e-12);
 }
 
 TEST(Metrics, TimingTermIsTheExcessImpulseInSwingOrBeforeDeciding) {
@@ -301,23 +313,25 @@ TEST(Metrics, SmoothnessTermIsTheDimensionlessJerkRatio) {
   EXPECT_GT(x, 0.0);  // a tremor is far from a minimum-jerk movement
 }
 
-TEST(Metrics, ComfortIsTheMeanOfTheTermsAndZeroWhenTheTrialBrokeDown) {
+TEST(Metrics, ComfortIsTheMeanOfTheTermsAndZeroAfterAFall) {
   HandBuilt b;
   b.force = [](double t) { return inStepping(t) ? 15.0 : 10.0; };
   TrialMetrics m = b.metrics();
   const ComfortTerms& c = *m.comfort_terms;
   double sum = 0;
   int n = 0;
-  for (const ComfortTerm* t : {&c.force, &c.smoothness, &c.effort, &c.work, &c.balance, &c.timing})
+  for (const ComfortTerm* t : c.all())
     if (t->value()) sum += *t->value(), ++n;
-  ASSERT_GT(n, 0);
+  ASSERT_EQ(n, 7);
+  EXPECT_EQ(*c.interruption.value(), 1.0);
   EXPECT_NEAR(*m.comfort_proxy, sum / n, 1e-12);
   b.build();
   b.r.follower.fell = true;
   EXPECT_EQ(*computeMetrics(b.r, b.p, b.frames).comfort_proxy, 0.0);
+  // A safety stop is one term among the others: its value 0 replaces 1 in the mean.
   b.build();
   b.r.safety_stop = true;
-  EXPECT_EQ(*computeMetrics(b.r, b.p, b.frames).comfort_proxy, 0.0);
+  EXPECT_NEAR(*computeMetrics(b.r, b.p, b.frames).comfort_proxy, (sum - 1) / n, 1e-12);
 }
 
 TEST(Metrics, ConfidenceIsTheReviewedPosteriorDiscountedByHesitation) {

@@ -92,7 +92,7 @@ TEST(MetricsSim, FollowerMetricsArePresentAndInRange) {
     EXPECT_LE(*m.confidence_proxy, 1.0);
     const ComfortTerms& c = *m.comfort_terms;
     // Every term is live from the recorded signals (the effort term was dead before issue 18).
-    for (const ComfortTerm* t : {&c.force, &c.smoothness, &c.effort, &c.work, &c.balance, &c.timing}) {
+    for (const ComfortTerm* t : c.all()) {
       ASSERT_TRUE(t->x) << s;
       EXPECT_GE(*t->x, 0.0) << s;
     }

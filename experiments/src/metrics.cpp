@@ -128,6 +128,7 @@ MetricsInput makeMetricsInput(const TrialResult& r, const TrialParams& p, const 
     });
   // The partners settle into the hold first: the follower attends from attend_after_s.
   in.hold_start = p.partner.follower.perception.attend_after_s;
+  in.follower_mass_kg = p.partner.body.mass_kg;
   in.robot_steps = findRobotSteps(r, frames, in.hold_start);
   const double t_last = in.t.empty() ? r.duration_s : in.t.back();
   in.hold_end = in.robot_steps.empty() ? t_last : in.robot_steps.front().onset;
@@ -337,8 +338,8 @@ TrialMetrics computeMetrics(const TrialResult& r, const TrialParams& p, const Ro
   m.robot_steps = r.robot_steps;
   if (human) {
     addFollower(in, m);
-    m.comfort_terms = detail::calcComfortTerms(in, m.human_hand_ldlj);
-    m.comfort_proxy = detail::calcComfort(*m.comfort_terms, m.safety_stop || m.fell || m.human_fell);
+    m.comfort_terms = detail::calcComfortTerms(in, m.human_hand_ldlj, m.safety_stop);
+    m.comfort_proxy = detail::calcComfort(*m.comfort_terms, m.fell || m.human_fell);
     m.confidence_terms = detail::calcConfidenceTerms(in, m.confidence_proxy);
   }
   return m;

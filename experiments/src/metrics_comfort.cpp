@@ -3,6 +3,7 @@
 // 1/(1 + x). Nothing here knows which signals led the trial.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "metrics_internal.h"
 
@@ -13,6 +14,8 @@ namespace {
 /// Ankle strategy's reach: a capture-point error up to ~2 cm is corrected without a step
 /// (Hof, Vermerris & Gjaltema 2010, J Exp Biol 213:2655).
 constexpr double kAnkleStrategyReach_m = 0.02;
+/// ... within about 200 ms of a push (the ankle strategy's response, Hof et al. 2010).
+constexpr double kAnkleStrategyTime_s = 0.2;
 /// The box step's period, one step per second (method.md §5): the timing impulse's time scale.
 constexpr double kStepPeriod_s = 1.0;
 
@@ -95,7 +98,9 @@ void calcWorkTerm(const MetricsInput& in, ComfortTerms& c) {
     c.work.x = *c.positive_work_per_step_J / (hold * *c.step_length_m);
 }
 
-void calcBalanceTerm(const MetricsInput& in, ComfortTerms& c) {
+/// The follower's own capture-point tracking error (descriptive: it includes the jumps of the
+/// plan at its decisions, which are its own re-planning, not a push).
+void calcDcmError(const MetricsInput& in, ComfortTerms& c) {
   bool recorded = false;
   double worst = 0;
   for (std::size_t i = 0; i < in.t.size(); ++i) {
@@ -103,8 +108,41 @@ void calcBalanceTerm(const MetricsInput& in, ComfortTerms& c) {
     if (f.dcm.norm() > 0 || f.dcm_ref.norm() > 0) recorded = true;
     if (inStepping(in, i)) worst = std::max(worst, (f.dcm - f.dcm_ref).norm());
   }
-  if (!recorded) return;  // a result from before the column existed
-  c.max_dcm_error_m = worst;
+  if (recorded) c.max_dcm_error_m = worst;
+}
+
+/// The hands' push on the capture point: with a horizontal external force F on a linear
+/// inverted pendulum the capture point xi = x + xdot/omega drifts at F/(m omega) (Hof, Gazendam
+/// & Sinke 2005; Pratt et al. 2006). The drift the hands' force beyond the hold (vector sum,
+/// horizontal) causes within one ankle-strategy response, the largest over the stepping time,
+/// over the ~2 cm that strategy corrects without a step.
+void calcBalanceTerm(const MetricsInput& in, ComfortTerms& c) {
+  if (in.t.size() < 2 || !(in.follower_mass_kg > 0)) return;
+  // omega from the pelvis height at the start: the body's COM sits within a few cm of the hip
+  // joints when standing (de Leva 1996: COM at ~0.55 of stature, hips ~0.53).
+  const double z = in.r.samples.front().follower->pelvis_z;
+  if (!(z > 0)) return;
+  const double omega = std::sqrt(9.81 / z);
+  Eigen::Vector2d hold = Eigen::Vector2d::Zero();
+  long n_hold = 0;
+  std::vector<Eigen::Vector2d> push(in.t.size(), Eigen::Vector2d::Zero());
+  for (std::size_t i = 0; i < in.t.size(); ++i) {
+    const FollowerSample& f = *in.r.samples[i].follower;
+    push[i] = Eigen::Vector2d(f.hand_force_G[0][0] + f.hand_force_G[1][0], f.hand_force_G[0][1] + f.hand_force_G[1][1]);
+    if (in.t[i] >= in.hold_start && in.t[i] < in.hold_end) hold += push[i], ++n_hold;
+  }
+  if (n_hold) hold /= double(n_hold);
+  const double dt = 1 / in.rate;
+  const std::size_t window = std::max<std::size_t>(1, std::size_t(std::lround(kAnkleStrategyTime_s * in.rate)));
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();  // running integral over the last `window` samples
+  double worst = 0;
+  for (std::size_t i = 0; i < in.t.size(); ++i) {
+    const bool stepping = inStepping(in, i);
+    sum += stepping ? Eigen::Vector2d(push[i] - hold) : Eigen::Vector2d::Zero();
+    if (i >= window && inStepping(in, i - window)) sum -= push[i - window] - hold;
+    worst = std::max(worst, sum.norm() * dt / (in.follower_mass_kg * omega));
+  }
+  c.hand_push_dcm_m = worst;
   c.balance.x = worst / kAnkleStrategyReach_m;
 }
 
@@ -154,7 +192,7 @@ void calcTimingTerm(const MetricsInput& in, ComfortTerms& c) {
 
 }  // namespace
 
-ComfortTerms calcComfortTerms(const MetricsInput& in, std::optional<double> human_hand_ldlj) {
+ComfortTerms calcComfortTerms(const MetricsInput& in, std::optional<double> human_hand_ldlj, bool safety_stop) {
   ComfortTerms c;
   c.hold_force_N = calcFollowerHold(in);
   calcForceTerm(in, c);
@@ -162,16 +200,20 @@ ComfortTerms calcComfortTerms(const MetricsInput& in, std::optional<double> huma
   if (human_hand_ldlj) c.smoothness.x = std::max(0.0, std::exp(minimumJerkLdlj() - *human_hand_ldlj) - 1);
   calcEffortTerm(in, c);
   calcWorkTerm(in, c);
+  calcDcmError(in, c);
   calcBalanceTerm(in, c);
   calcTimingTerm(in, c);
+  // The robot stopped the dance (its hand was deflected past safety.deflection_m): an
+  // interruption the follower lives through, one term among the others (x = 0 or infinite).
+  c.interruption.x = safety_stop ? std::numeric_limits<double>::infinity() : 0.0;
   return c;
 }
 
-std::optional<double> calcComfort(const ComfortTerms& c, bool broke_down) {
-  if (broke_down) return 0.0;
+std::optional<double> calcComfort(const ComfortTerms& c, bool fell) {
+  if (fell) return 0.0;
   double sum = 0;
   int n = 0;
-  for (const ComfortTerm* t : {&c.force, &c.smoothness, &c.effort, &c.work, &c.balance, &c.timing})
+  for (const ComfortTerm* t : c.all())
     if (const auto v = t->value()) sum += *v, ++n;
   if (!n) return std::nullopt;
   return sum / n;

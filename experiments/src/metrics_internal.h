@@ -40,6 +40,7 @@ struct MetricsInput {
   std::vector<RobotStep> robot_steps;         ///< lifted off, in order
   double hold_start = 1.0, hold_end = 0;      ///< the start hold, s
   double stepping_end = 0;                    ///< the last robot landing (or the run's end), s
+  double follower_mass_kg = 0;                ///< the follower's body mass (human.mass_kg), kg
 };
 
 MetricsInput makeMetricsInput(const TrialResult& r, const TrialParams& p, const RobotFrames& frames);
@@ -50,10 +51,10 @@ double rms(const std::vector<double>& v);
 /// The legibility channels and cue_lead_time_s, cue_direction_agreement (metrics_channels.cpp).
 void addChannels(const MetricsInput& in, TrialMetrics& m);
 /// The comfort terms (metrics_comfort.cpp); needs the follower's samples.
-ComfortTerms calcComfortTerms(const MetricsInput& in, std::optional<double> human_hand_ldlj);
-/// Mean of the present terms' values; 0 after a safety stop or a fall of either partner;
-/// nullopt when no term could be measured.
-std::optional<double> calcComfort(const ComfortTerms& c, bool broke_down);
+ComfortTerms calcComfortTerms(const MetricsInput& in, std::optional<double> human_hand_ldlj, bool safety_stop);
+/// Mean of the present terms' values; 0 after a fall of either partner; nullopt when no term
+/// could be measured.
+std::optional<double> calcComfort(const ComfortTerms& c, bool fell);
 
 /// The follower's steps as its events tell them (metrics_confidence.cpp).
 struct FollowerStepRecord {

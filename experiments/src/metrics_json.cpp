@@ -42,9 +42,11 @@ nlohmann::json comfortJson(const std::optional<ComfortTerms>& c) {
   j["work"]["positive_per_step_J"] = opt(t.positive_work_per_step_J);
   j["work"]["step_length_m"] = opt(t.step_length_m);
   j["balance"] = termJson(t.balance);
+  j["balance"]["hand_push_dcm_m"] = opt(t.hand_push_dcm_m);
   j["balance"]["max_dcm_error_m"] = opt(t.max_dcm_error_m);
   j["timing"] = termJson(t.timing);
   j["timing"]["impulse_per_step_Ns"] = opt(t.timing_impulse_per_step_Ns);
+  j["interruption"] = termJson(t.interruption);
   return j;
 }
 

@@ -82,12 +82,17 @@ struct ComfortTerm {
   std::optional<double> value() const { return x ? std::optional<double>(1 / (1 + *x)) : std::nullopt; }
 };
 struct ComfortTerms {
-  ComfortTerm force, smoothness, effort, work, balance, timing;
+  ComfortTerm force, smoothness, effort, work, balance, timing, interruption;
+  /// Every term, in the order above (comfort is the mean of the present ones).
+  std::array<const ComfortTerm*, 7> all() const {
+    return {&force, &smoothness, &effort, &work, &balance, &timing, &interruption};
+  }
   std::array<double, 2> hold_force_N{0, 0};      ///< F_hold per hand (left, right), start hold
   std::array<double, 2> stepping_rms_force_N{0, 0};  ///< RMS |f| per hand over the stepping time
   std::optional<double> effort_hold_Nm, effort_stepping_Nm;  ///< E (N m) of the effort model
   std::optional<double> positive_work_per_step_J, step_length_m;
-  std::optional<double> max_dcm_error_m;
+  std::optional<double> max_dcm_error_m;  ///< its own capture-point tracking error (descriptive), m
+  std::optional<double> hand_push_dcm_m;  ///< the hands' largest push on its capture point in 0.2 s, m
   std::optional<double> timing_impulse_per_step_Ns;
 };
 
