@@ -420,6 +420,7 @@ int main(int argc, char** argv) {
   duet::cli::addSweepCommand(app, commands);
   duet::cli::addProtocolCommand(app, commands);
   duet::cli::addPlotCommand(app, commands);
+  duet::cli::addReportCommand(app, commands);
   duet::cli::addRenderCommand(app, commands);
   try {
     app.parse(argc, argv);

@@ -16,6 +16,8 @@ add_library(duet_experiments
   src/signal_helpers.cpp
   src/sweep.cpp
   src/protocol.cpp
+  src/protocol_population.cpp
+  src/questionnaire.cpp
   src/plot.cpp)
 add_library(duet::experiments ALIAS duet_experiments)
 target_include_directories(duet_experiments PUBLIC

@@ -44,6 +44,7 @@ duet_test(test_upper_body_reemc LABEL unit)
 duet_test(test_open_posture LABEL unit)
 duet_test(test_human_anthropometry LABEL unit)
 duet_test(test_follower LABEL unit)
+duet_test(test_questionnaire LABEL unit)
 # The test calls GL itself, and duet_render keeps OSMesa private, so it links OSMesa too.
 duet_test(test_render_offscreen LABEL unit LIBS duet_render PkgConfig::OSMESA)
 

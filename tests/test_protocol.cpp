@@ -1,8 +1,7 @@
-// The protocol: the study's trials and blocks, the population's experience counts and
-// anthropometry, seeded orders, best/worst choices and P on hand-computed cases, and a short
-// protocol end to end through the CLI.
+// The protocol: the study's trials and blocks, the population's experience and initial-comfort
+// counts, anthropometry and response styles, seeded orders, and a short protocol with the
+// follower end to end through the CLI, with its report (test_questionnaire.cpp has the answers).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,8 +12,6 @@
 #include <sstream>
 
 #include "duet/experiments/protocol.h"
-#include "duet/experiments/config.h"
-#include "duet/input_error.h"
 
 #include "support/duet_test_support.h"
 
@@ -22,9 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace duet::experiments;
-
-// The robot alone: 12 distinct runs, seconds instead of minutes.
-const std::string alone = " --partner none";
 
 TEST(Protocol, ThirteenTrialsInThreeBlocks) {
   const auto& t = studyTrials();
@@ -58,6 +52,9 @@ TEST(Protocol, PopulationMatchesTheStudy) {
   // method.md §6 counts, exactly for 22.
   EXPECT_EQ(dance, (std::map<int, int>{{1, 3}, {2, 9}, {3, 4}, {4, 4}, {5, 2}}));
   EXPECT_EQ(robot, (std::map<int, int>{{1, 3}, {2, 7}, {3, 4}, {4, 4}, {5, 4}}));
+  std::map<int, int> comfort_pre;
+  for (const auto& p : ps) ++comfort_pre[p.comfort_pre];
+  EXPECT_EQ(comfort_pre, (std::map<int, int>{{3, 6}, {4, 7}, {5, 9}}));
   EXPECT_EQ(heights["female"].size(), 11u);
   // Seeded: the same seed gives the same population, another seed another order.
   const auto again = sampleParticipants(22, 7), other = sampleParticipants(22, 8);
@@ -97,108 +94,187 @@ TEST(Protocol, LargePopulationFollowsTheSurveyStatistics) {
   }
   EXPECT_NEAR(log_rt / 4000, 0.0, 4 * 0.1 / std::sqrt(4000.0));
   EXPECT_NEAR(std::sqrt(log_rt2 / 4000), 0.1, 0.01);  // SE of a sd: sigma / sqrt(2 n) = 0.001
+  // Response styles: b ~ N(0, 0.3), log s ~ N(0, 0.2), sigma 0.5 for everybody; means within 4
+  // standard errors, SDs within 4 SEs of an SD (sigma / sqrt(2 n)).
+  double b = 0, b2 = 0, ls = 0, ls2 = 0;
+  for (const auto& p : ps) {
+    b += p.style.acquiescence, b2 += p.style.acquiescence * p.style.acquiescence;
+    ls += std::log(p.style.scale_use), ls2 += std::pow(std::log(p.style.scale_use), 2);
+    EXPECT_EQ(p.style.noise_sd, 0.5);
+  }
+  EXPECT_NEAR(b / 4000, 0, 4 * 0.3 / std::sqrt(4000.0));
+  EXPECT_NEAR(std::sqrt(b2 / 4000), 0.3, 4 * 0.3 / std::sqrt(8000.0));
+  EXPECT_NEAR(ls / 4000, 0, 4 * 0.2 / std::sqrt(4000.0));
+  EXPECT_NEAR(std::sqrt(ls2 / 4000), 0.2, 4 * 0.2 / std::sqrt(8000.0));
   // Counts for other sizes: largest-remainder apportionment of the study's proportions.
   EXPECT_EQ(apportion({3, 9, 4, 4, 2}, 11), (std::vector<int>{2, 4, 2, 2, 1}));
   EXPECT_EQ(apportion({3, 9, 4, 4, 2}, 44), (std::vector<int>{6, 18, 8, 8, 4}));
+  EXPECT_EQ(apportion({0, 0, 6, 7, 9}, 11), (std::vector<int>{0, 0, 3, 4, 4}));  // 3, 3.5, 4.5: the tie to the first
 }
+
+TEST(Protocol, ResponseStylesAreAStreamOfTheirOwn) {
+  // Other sizes of the response model change the styles only, not a seed's bodies, senses,
+  // experience or orders.
+  ResponseModelParams wide;
+  wide.acquiescence_sd = 1, wide.scale_use_log_sd = 0.5, wide.noise_sd = 1;
+  const auto a = sampleParticipants(30, 4), b = sampleParticipants(30, 4, wide);
+  bool styles_differ = false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].order, b[i].order);
+    EXPECT_EQ(a[i].height_m, b[i].height_m);
+    EXPECT_EQ(a[i].arm_stiffness_scale, b[i].arm_stiffness_scale);
+    EXPECT_EQ(a[i].torso_threshold_factor, b[i].torso_threshold_factor);
+    EXPECT_EQ(a[i].dance_experience, b[i].dance_experience);
+    EXPECT_EQ(a[i].comfort_pre, b[i].comfort_pre);
+    EXPECT_NEAR(b[i].style.acquiescence, a[i].style.acquiescence / 0.3, 1e-12);  // the same z
+    styles_differ |= a[i].style.scale_use != b[i].style.scale_use;
+  }
+  EXPECT_TRUE(styles_differ);
+}
+
 
 TEST(Protocol, FamiliarityGrowsAlongTheParticipantsOrder) {
   const Participant who = sampleParticipants(1, 3).front();
   for (const StudyTrial& t : studyTrials()) {
     const auto position = std::find(who.order.begin(), who.order.end(), t.id) - who.order.begin();
     std::map<std::string, std::string> set;
-    for (const auto& [k, v] : participantSettings(who, Partner::Human, t, 3, 30)) set[k] = v;
+    for (const auto& [k, v] : participantSettings(who, t, 3, 30)) set[k] = v;
+    EXPECT_EQ(set.at("trial.partner"), "human");
     // 30 box steps danced in each earlier trial of this participant's order.
     EXPECT_EQ(set.at("human.prior_exposure_steps"), std::to_string(30 * position)) << t.signals;
-    // The participant's own body and senses go to every trial.
-    // (written with 9 significant digits)
+    // The participant's own body and senses go to every trial (written with 9 significant digits).
     EXPECT_NEAR(std::stod(set.at("human.arm_stiffness_scale")), who.arm_stiffness_scale, 1e-8);
     EXPECT_NEAR(std::stod(set.at("human.reaction_time_scale")), who.reaction_time_scale, 1e-8);
     EXPECT_NEAR(std::stod(set.at("human.torso_threshold_rad")), 0.035 * who.torso_threshold_factor, 1e-9);
-    EXPECT_TRUE(participantSettings(who, Partner::None, t, 3, 30).size() <= 1u);  // the robot alone
   }
-}
-
-TEST(Protocol, BestWorstAndPreference) {
-  // Three trials with scores 0.5, 0.8, 0.8 (a tie): best is the first 0.8, worst the 0.5.
-  std::vector<TrialRow> rows(3);
-  rows[0].comfort = 0.5, rows[0].confidence = 0.5;
-  rows[1].comfort = 0.6, rows[1].confidence = 1.0;
-  rows[2].comfort = 1.0, rows[2].confidence = 0.6;
-  std::vector<TrialRow*> ptr{&rows[0], &rows[1], &rows[2]};
-  chooseBestWorst(ptr);
-  EXPECT_TRUE(rows[1].best);
-  EXPECT_FALSE(rows[2].best);
-  EXPECT_TRUE(rows[0].worst);
-  // P over 2 participants for SC/SD: both pick SD best -> P(SD) = 3 + 2/2 * 2 = 5, P(SC) = 1.
-  std::vector<TrialRow> all;
-  for (int p = 1; p <= 2; ++p)
-    for (int id : {9, 10}) {
-      TrialRow r;
-      r.participant = p;
-      r.trial = studyTrials()[std::size_t(id - 1)];
-      r.best = id == 10, r.worst = id == 9;
-      r.comfort = 0.5 + 0.1 * p, r.confidence = id == 10 ? 1 : 0.4;
-      all.push_back(r);
-    }
-  const auto s = summariseSignals(all, 2);
-  const auto sd = std::find_if(s.begin(), s.end(), [](const SignalRow& x) { return x.signals == "SD"; });
-  const auto sc = std::find_if(s.begin(), s.end(), [](const SignalRow& x) { return x.signals == "SC"; });
-  EXPECT_DOUBLE_EQ(sd->P, 5);
-  EXPECT_DOUBLE_EQ(sc->P, 1);
-  EXPECT_NEAR(sd->comfort_mean, 0.65, 1e-12);
-  EXPECT_NEAR(sd->comfort_sd, std::sqrt(0.005), 1e-12);  // sample SD of 0.6, 0.7
-  EXPECT_EQ(ratingFromProxy(0), 1);
-  EXPECT_EQ(ratingFromProxy(0.6), 3);
-  EXPECT_EQ(ratingFromProxy(1), 5);
 }
 
 using duet::test::readText;
 
-int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
-
-TEST(Protocol, RunsEndToEndThroughTheCli) {
-  const fs::path root = duet::test::makeTempDir("protocol"), out = root / "p";
-  const duet::test::CliRun run = duet::test::runCliShell(
-      "protocol --participants 4 --seed 3 --jobs 2 --set trial.duration_s=3" + alone + " --out " + out.string());
-  ASSERT_EQ(run.code, 0) << run.err;
-  EXPECT_EQ(lines(readText(out / "trials.csv")), 1 + 4 * 13);
-  EXPECT_EQ(lines(readText(out / "signals.csv")), 1 + 12);
-  EXPECT_EQ(lines(readText(out / "participants.csv")), 1 + 4);
-  // Without a partner each signal's trial is the robot's alone: 12 distinct runs.
-  int runs = 0;
-  for (const auto& e : fs::directory_iterator(out / "runs")) runs += fs::exists(e.path() / "metrics.json");
-  EXPECT_EQ(runs, 12);
-  // Per participant and block, exactly one best and one worst.
-  std::ifstream in(out / "trials.csv");
+/// A CSV file as rows of column -> field (no quoted commas in duet's tables).
+std::vector<std::map<std::string, std::string>> readCsv(const fs::path& file) {
+  std::ifstream in(file);
   std::string line;
-  std::getline(in, line);
-  std::map<std::pair<int, int>, std::pair<int, int>> choices;
-  while (std::getline(in, line)) {
+  std::vector<std::string> header;
+  std::vector<std::map<std::string, std::string>> rows;
+  auto split = [](const std::string& l) {
     std::vector<std::string> v;
-    std::stringstream ss(line);
+    std::stringstream ss(l);
     std::string f;
     while (std::getline(ss, f, ',')) v.push_back(f);
-    auto& c = choices[{std::stoi(v[0]), std::stoi(v[3])}];
-    c.first += std::stoi(v[10]), c.second += std::stoi(v[11]);
+    if (!l.empty() && l.back() == ',') v.push_back("");
+    return v;
+  };
+  if (std::getline(in, line)) header = split(line);
+  while (std::getline(in, line)) {
+    const auto v = split(line);
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < header.size(); ++i) row[header[i]] = i < v.size() ? v[i] : "";
+    rows.push_back(row);
   }
-  EXPECT_EQ(choices.size(), 4u * 3u);
-  for (const auto& [k, c] : choices) EXPECT_EQ(c, std::make_pair(1, 1));
+  return rows;
+}
+
+int countLines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
+
+TEST(Protocol, RunsEndToEndWithTheFollowerAndItsReport) {
+  duet::test::TempDir root("protocol");
+  const fs::path out = root.path() / "p";
+  const std::string args = "protocol --participants 2 --seed 3 --jobs 2 --set trial.duration_s=3 --out ";
+  const auto run = duet::test::runCliShell(args + out.string());
+  ASSERT_EQ(run.code, 0) << run.err;
+  const auto trials = readCsv(out / "trials.csv");
+  const auto people = readCsv(out / "participants.csv");
+  ASSERT_EQ(trials.size(), 2u * 13u);
+  ASSERT_EQ(people.size(), 2u);
+  EXPECT_EQ(countLines(readText(out / "signals.csv")), 1 + 12);
+  // Each participant danced its own trials with its follower: 26 distinct runs.
+  int runs = 0;
+  for (const auto& e : fs::directory_iterator(out / "runs")) runs += fs::exists(e.path() / "metrics.json");
+  EXPECT_EQ(runs, 26);
+  // Per participant and block the weights sum to 1 (or 0 when it abstained), P per trial is
+  // 3 + (2 / 2) sum(best - worst), and ratings are on the scale.
+  std::map<std::pair<std::string, std::string>, std::pair<double, double>> sums;
+  std::map<std::string, double> p_trial, comfort_sum;
+  for (const auto& r : trials) {
+    auto& s = sums[{r.at("participant"), r.at("block")}];
+    s.first += std::stod(r.at("chosen_best")), s.second += std::stod(r.at("chosen_worst"));
+    p_trial[r.at("trial")] += std::stod(r.at("chosen_best")) - std::stod(r.at("chosen_worst"));
+    comfort_sum[r.at("participant")] += std::stod(r.at("comfort_proxy"));
+    for (const char* c : {"comfort_rating", "confidence_rating"}) {
+      EXPECT_GE(std::stoi(r.at(c)), 1);
+      EXPECT_LE(std::stoi(r.at(c)), 5);
+    }
+    const double v = std::stod(r.at("confidence_proxy"));
+    EXPECT_TRUE(v >= 0 && v <= 1) << v;
+  }
+  for (const auto& r : trials) {
+    const auto& s = sums.at({r.at("participant"), r.at("block")});
+    const bool abstained = r.at("abstained_best") == "1";
+    EXPECT_EQ(r.at("abstained_best"), r.at("abstained_worst"));
+    // Weights printed with 9 significant digits: 8 of them (1/8 each) sum within 1e-8 of 1.
+    EXPECT_NEAR(s.first, abstained ? 0 : 1, 1e-8);
+    EXPECT_NEAR(s.second, abstained ? 0 : 1, 1e-8);
+  }
+  for (const auto& s : readCsv(out / "signals.csv")) {
+    double p = 0;
+    int n = 0;
+    for (const auto& t : studyTrials())
+      if (t.signals == s.at("signals")) p += 3 + p_trial[std::to_string(t.id)], ++n;
+    EXPECT_NEAR(std::stod(s.at("P")), p / n, 1e-7) << s.at("signals");
+  }
+  // After the session: general comfort moved by half the disconfirmation (beta 0.5), and
+  // "dance again" iff it is at least 3.
+  for (const auto& p : people) {
+    const int pre = std::stoi(p.at("comfort_pre")), post = std::stoi(p.at("comfort_post"));
+    EXPECT_GE(pre, 3);
+    const double mean = comfort_sum.at(p.at("participant")) / 13;
+    EXPECT_EQ(post, std::clamp(int(std::lround(pre + 0.5 * 4 * (mean - (pre - 1) / 4.0))), 1, 5));
+    EXPECT_EQ(p.at("dance_again"), post >= 3 ? "1" : "0");
+    for (const char* c : {"acquiescence", "scale_use", "rating_noise", "best_block", "worst_block"})
+      EXPECT_TRUE(p.count(c)) << c;
+  }
+  // The report was written at the end; duet report writes it again on the same folder.
+  ASSERT_TRUE(fs::exists(out / "report.md"));
+  // ... with the questionnaire's sections filled from the new columns, none skipped for want of one.
+  const std::string report = readText(out / "report.md");
+  EXPECT_EQ(report.find("participants.csv has no"), std::string::npos);
+  EXPECT_NE(report.find("From the abstained_best/abstained_worst columns."), std::string::npos);
+  EXPECT_NE(run.out.find("report: " + (out / "report.md").string()), std::string::npos) << run.out;
+  const auto again = duet::test::runCliShell("report " + out.string());
+  EXPECT_EQ(again.code, 0) << again.err;
+  EXPECT_EQ(again.out, "report: " + (out / "report.md").string() + "\n");
   // Deterministic: the same seed writes the same tables.
-  const fs::path again = root / "q";
-  const std::string cmd2 = std::string(DUET_CLI) + " protocol --participants 4 --seed 3 --set trial.duration_s=3" + alone + " --out " +
-                           again.string() + " >/dev/null 2>&1";
-  ASSERT_EQ(WEXITSTATUS(std::system(cmd2.c_str())), 0);
+  const fs::path same = root.path() / "q";
+  ASSERT_EQ(duet::test::runCliShell(args + same.string() + " --no-report").code, 0);
   for (const char* f : {"trials.csv", "signals.csv", "participants.csv"})
-    EXPECT_EQ(readText(out / f), readText(again / f)) << f;
-  // Bad input: exit 2, nothing written.
-  for (const std::string bad : {"--set signal.f_d=-1", "--participants 0", "--partner robot", "--set no.key=1"}) {
-    const fs::path none = root / "none";
-    const std::string c = std::string(DUET_CLI) + " protocol " + bad + " --out " + none.string() + " >/dev/null 2>&1";
-    EXPECT_EQ(WEXITSTATUS(std::system(c.c_str())), 2) << bad;
-    EXPECT_FALSE(fs::exists(none)) << bad;
+    EXPECT_EQ(readText(out / f), readText(same / f)) << f;
+  EXPECT_FALSE(fs::exists(same / "report.md"));
+}
+
+TEST(Protocol, BadInputExitsWithOneLine) {
+  duet::test::TempDir root("protocol_bad");
+  const fs::path none = root.path() / "none";
+  // Rejected before any trial runs: exit 2, one line naming the option or key, nothing written.
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"--partner none", "--partner"},         {"--partner robot", "--partner"},
+      {"--set signal.f_d=-1", "signal.f_d"},   {"--participants 0", "--participants"},
+      {"--set no.key=1", "no.key"},            {"--rating-noise -1", "--rating-noise"},
+      {"--expectation-weight 2", "--expectation-weight"}};
+  for (const auto& [args, names] : bad) {
+    const auto run = duet::test::runCliShell("protocol " + args + " --out " + none.string());
+    EXPECT_EQ(run.code, 2) << args;
+    EXPECT_EQ(countLines(run.err), 1) << run.err;
+    EXPECT_NE(run.err.find(names), std::string::npos) << run.err;
+    EXPECT_FALSE(fs::exists(none)) << args;
   }
-  fs::remove_all(root);
+  // duet report on what is not a protocol folder: exit 2, one line naming it.
+  for (const fs::path& dir : {root.path() / "missing", root.path()}) {
+    const auto run = duet::test::runCliShell("report " + dir.string());
+    EXPECT_EQ(run.code, 2) << dir;
+    EXPECT_EQ(countLines(run.err), 1) << run.err;
+    EXPECT_NE(run.err.find(dir.string()), std::string::npos) << run.err;
+  }
 }
 
 }  // namespace

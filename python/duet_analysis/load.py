@@ -43,7 +43,7 @@ OPTIONAL_TRIAL_COLUMNS: Dict[str, str] = {
     "safety_stop": "int",
     "fell": "int",
     "human_fell": "int",
-    # proposed (README "Proposed columns"): 1 on every row of a block in which the participant
+    # the questionnaire's (README "Data contract"): 1 on every row of a block in which the participant
     # named no best (worst) trial.
     "abstained_best": "int",
     "abstained_worst": "int",
@@ -58,7 +58,7 @@ OPTIONAL_PARTICIPANT_COLUMNS: Dict[str, str] = {
     "height_m": "num",
     "mass_kg": "num",
     "sex": "str",
-    # proposed (README "Proposed columns")
+    # the questionnaire's (README "Data contract")
     "comfort_pre": "num",
     "comfort_post": "num",
     "best_block": "blocks",
@@ -263,7 +263,7 @@ def load_protocol(directory: str, name: Optional[str] = None) -> Protocol:
         df.insert(1, "subject", name + ":" + df["participant"].astype(str))
     absent: Dict[str, str] = {}
 
-    # Abstention: the proposed column when present, otherwise derived (no pick in the block).
+    # Abstention: the abstained_* columns when present, otherwise derived (no pick in the block).
     ab = t.groupby(["dataset", "subject", "block"]).agg(
         best=("chosen_best", "sum"), worst=("chosen_worst", "sum")).reset_index()
     if "abstained_best" in t and "abstained_worst" in t:

@@ -141,7 +141,7 @@ def render_markdown(res: Dict, figures: List[str]) -> str:
     L += ["## Abstentions", "",
           ("From the abstained_best/abstained_worst columns." if ab["source"] == "column" else
            "Derived: a block in which the subject's picks sum to 0 (trials.csv has no abstained_best/"
-           "abstained_worst columns yet; with today's protocol a block's worst pick is missing only when "
+           "abstained_worst columns: a folder written before the questionnaire; there a block's worst pick is missing only when "
            "every trial tied)."), ""]
     L += table(["block", "subjects", "abstained best", "abstained worst"],
                [[r["block"], r["subjects"], r["abstained_best"], r["abstained_worst"]] for r in ab["rows"]])

@@ -1,16 +1,18 @@
 #pragma once
 // The study's protocol (method.md §6) for a population of virtual participants: 13 trials in 3
-// blocks, order randomised within each block per participant, ratings and best/worst choices
-// made from the participant's own comfort and confidence proxies, and the preference metric P.
-// docs/protocol.md has the participant model and its sources.
+// blocks, order randomised within each block per participant, each trial danced with the
+// participant's own follower, the questionnaire answered from what that follower felt
+// (questionnaire.h), and the preference metric P. docs/protocol.md has the participant model and
+// its sources.
 
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
-#include "duet/experiments/metrics.h"
 #include "duet/robot/robot.h"
 
 namespace duet::experiments {
@@ -36,10 +38,29 @@ struct StudyTrial {
   std::string signals;
 };
 const std::vector<StudyTrial>& studyTrials();
+constexpr int kBlocks = 3;
 
-enum class Partner { None, Human };
-/// @throws duet::InputError ("--partner: ...").
-Partner parsePartner(const std::string& name);
+/// The sizes of the participants' response styles and of the post-session comfort update. None
+/// is in the sources: docs/protocol.md gives each as duet's choice with its reason.
+struct ResponseModelParams {
+  double acquiescence_sd = 0.3;     ///< b ~ N(0, this), scale points
+  double scale_use_log_sd = 0.2;    ///< log s ~ N(0, this)
+  double noise_sd = 0.5;            ///< sigma of a rating, scale points, the same for everybody
+  double expectation_weight = 0.5;  ///< beta of the general-comfort update, in [0, 1]
+  /// @throws duet::InputError naming the CLI option of a negative, non-finite or (beta) > 1 value.
+  void validate() const;
+};
+
+/// How one participant uses a 1..5 scale (Baumgartner & Steenkamp 2001's response styles as
+/// an ordered-probit latent shift and spread: Liddell & Kruschke 2018).
+struct ResponseStyle {
+  double acquiescence = 0;  ///< b, scale points added to every answer
+  double scale_use = 1;     ///< s: > 1 extreme responding, < 1 midpoint responding
+  double noise_sd = 0.5;    ///< sigma, scale points, drawn once per rating
+  /// delta on the [0, 1] scale: a difference smaller than the participant's own rating noise
+  /// (sigma / 4, a scale point being 1/4 of [0, 1]) does not stand out.
+  double indifference() const { return noise_sd / 4; }
+};
 
 struct Participant {
   int id = 0;  ///< 1..n
@@ -51,41 +72,58 @@ struct Participant {
   /// Scales of the follower's arm and trunk stiffness and of its reaction delays (1: the model's
   /// population-median values; docs/protocol.md gives the spreads and the robot-experience term).
   double arm_stiffness_scale = 1, reaction_time_scale = 1;
-  Perception perception() const;  ///< Perception{} with this participant's factors
-  std::vector<int> order;         ///< trial ids in the order run (blocks in sequence)
+  ResponseStyle style;
+  int comfort_pre = 3;     ///< general comfort with close proximity to a humanoid, before (1..5)
+  std::vector<int> order;  ///< trial ids in the order run (blocks in sequence)
 };
 
 /// The counts of method.md §6 apportioned to n (largest remainder), shuffled with the rest.
 std::vector<int> apportion(const std::vector<int>& counts, int n);
-/// The population: experience levels matching the study's counts, anthropometry by sex.
-std::vector<Participant> sampleParticipants(int n, std::uint64_t seed);
+/// The population: experience levels and initial comfort matching the study's counts,
+/// anthropometry by sex, response styles (a stream of their own, so the other draws of a seed
+/// are those they were before response styles existed).
+/// @throws duet::InputError ("--participants: ...") unless 1 <= n <= 10000.
+std::vector<Participant> sampleParticipants(int n, std::uint64_t seed, const ResponseModelParams& response = {});
 
-/// The configuration keys that make a trial this participant's (none without a human partner).
-/// The follower's familiarity starts from the steps danced in the trials before this one in
-/// the participant's order, steps_per_trial each (the box step runs through every trial).
-std::vector<std::pair<std::string, std::string>> participantSettings(const Participant& who, Partner partner,
-                                                                     const StudyTrial& trial, std::uint64_t seed,
-                                                                     int steps_per_trial);
+/// The configuration keys that make a trial this participant's, with its follower. The
+/// follower's familiarity starts from the steps danced in the trials before this one in the
+/// participant's order, steps_per_trial each (the box step runs through every trial).
+std::vector<std::pair<std::string, std::string>> participantSettings(const Participant& who, const StudyTrial& trial,
+                                                                     std::uint64_t seed, int steps_per_trial);
 
-struct ProtocolSpec {
-  int participants = 22;
-  std::uint64_t seed = 1;
-  std::string config_file;
-  std::vector<std::string> sets;
-  Partner partner = Partner::Human;  ///< the follower, as `duet trial` has by default
-  int jobs = 1;
-  std::string out;
+/// What the questionnaire and trials.csv use of one run, read back from its
+/// runs/NAME/metrics.json "metrics" (docs/metrics.md has each key).
+struct RunOutcome {
+  std::string signals, partner;
+  double peak_force_N = 0;
+  std::optional<double> cue_lead_time_s, cue_direction_agreement;
+  std::optional<double> haptic_displacement_m, visual_torso_rad;  ///< the cue's mean magnitude
+  bool safety_stop = false, fell = false, human_fell = false;
+  int robot_steps = 0;
+  /// The follower's comfort and confidence in [0, 1] (null without one).
+  std::optional<double> comfort_proxy, confidence_proxy;
 };
 
-/// One participant's trial: the proxies it felt and what it chose.
+/// One participant's trial: what it felt and what it answered.
 struct TrialRow {
   int participant = 0, position = 0;  ///< position 1..13 in its session
   StudyTrial trial;
   std::string run;  ///< folder under runs/
-  double comfort = 0, confidence = 0;
-  int comfort_rating = 0, confidence_rating = 0;
-  bool best = false, worst = false;  ///< its final best/worst of the block
-  TrialMetrics metrics;
+  RunOutcome outcome;
+  double comfort = 0, confidence = 0;  ///< the latent values v in [0, 1] (the run's proxies)
+  double comfort_noise = 0, confidence_noise = 0;  ///< epsilon of each rating, scale points
+  int comfort_rating = 0, confidence_rating = 0;   ///< 1..5
+  double felt = 0;  ///< m, the remembered score in [0, 1] (questionnaire.h)
+  /// The block's final answer: this trial's weight among the n named (1/n or 0).
+  double chosen_best = 0, chosen_worst = 0;
+  bool abstained_best = false, abstained_worst = false;  ///< no trial named in this block
+};
+
+/// A participant's answers after the last trial and after the session.
+struct SessionAnswers {
+  std::vector<int> best_block, worst_block;  ///< empty: abstained
+  int comfort_post = 3;
+  bool dance_again = false;
 };
 
 struct SignalRow {
@@ -94,23 +132,27 @@ struct SignalRow {
   double comfort_mean = 0, comfort_sd = 0, confidence_mean = 0, confidence_sd = 0, P = 3;
 };
 
-/// A participant's best and worst of the block so far, updated after each trial by the score
-/// (comfort + confidence) / 2; a later trial replaces a choice only when strictly better/worse.
-void chooseBestWorst(std::vector<TrialRow*>& block_rows_in_order);
-/// P = 3 + (2 / n_p) sum(best - worst) per study trial, and the per-signal means and SDs.
-std::vector<SignalRow> summariseSignals(const std::vector<TrialRow>& rows, int n_participants);
-/// 1..5 from a proxy in [0, 1]: round(1 + 4 x).
-int ratingFromProxy(double proxy);
+struct ProtocolSpec {
+  int participants = 22;
+  std::uint64_t seed = 1;
+  std::string config_file;
+  std::vector<std::string> sets;
+  ResponseModelParams response;
+  int jobs = 1;
+  std::string out;
+};
 
 struct ProtocolResult {
   std::vector<Participant> participants;
+  std::vector<SessionAnswers> sessions;  ///< one per participant
   std::vector<TrialRow> rows;
   std::vector<SignalRow> signals;
   int runs = 0;  ///< distinct trials simulated
 };
 
-/// Runs the protocol and writes DIR/{trials,signals,participants}.csv and DIR/runs/ (each
-/// distinct trial once); DIR appears atomically when everything is done.
+/// Runs the protocol and writes DIR/{trials,signals,participants}.csv, DIR/protocol.json and
+/// DIR/runs/ (each distinct trial once); DIR appears atomically when everything is done.
+/// @throws duet::InputError for bad input (nothing written), std::runtime_error if a run fails.
 ProtocolResult runProtocol(std::shared_ptr<const robot::RobotModel> model, const ProtocolSpec& spec,
                            const std::function<void(int, int, int)>& progress = {});
 
