@@ -148,8 +148,12 @@ TEST(Questionnaire, BlockQuestionAndGeneralComfortOnAHandMadeSession) {
       EXPECT_DOUBLE_EQ(r.chosen_worst, r.trial.id == 2 ? 0.0 : 1.0 / 7);
       EXPECT_FALSE(r.abstained_best);
     }
-    if (r.trial.block == 2) EXPECT_TRUE(r.abstained_best && r.abstained_worst);  // SC = SD
-    if (r.trial.block == 3) EXPECT_TRUE(r.abstained_best);  // 0.75 each
+    if (r.trial.block == 2) {
+      EXPECT_TRUE(r.abstained_best && r.abstained_worst);  // SC = SD
+    }
+    if (r.trial.block == 3) {
+      EXPECT_TRUE(r.abstained_best);  // 0.75 each
+    }
   }
   // General comfort after: pre 4 expects E = 0.75; the session's mean comfort is
   // (7 * 0.5 + 0.9 + 2 * 0.8 + 3 * 0.7) / 13 = 8.1 / 13.
