@@ -79,15 +79,20 @@ TEST(Questionnaire, BestAndWorstNameEveryTrialWithinTheParticipantsNoise) {
   EXPECT_FALSE(p.abstained);
   EXPECT_EQ(p.best, (std::vector<double>{0, 0.5, 0.5, 0}));
   EXPECT_EQ(p.worst, (std::vector<double>{0, 0, 0, 1}));
-  // Nothing stands out (spread 0.05 < delta): no pick, and a block's weights sum to 0.
+  // Nothing stands out (spread 0.05 <= 2 delta): no pick, and a block's weights sum to 0.
   const Picks none = pickBestWorst({0.5, 0.55, 0.52}, 0.1);
   EXPECT_TRUE(none.abstained);
   EXPECT_EQ(none.best, (std::vector<double>{0, 0, 0}));
   EXPECT_EQ(none.worst, (std::vector<double>{0, 0, 0}));
-  // Between delta and 2 delta a middle trial is within delta of both ends: named in both.
+  // A spread between delta and 2 delta would put a middle trial within delta of both ends: the
+  // participant abstains instead of naming a trial best and worst at once.
   const Picks both = pickBestWorst({0, 0.07, 0.14}, 0.125);
-  EXPECT_EQ(both.best, (std::vector<double>{0, 0.5, 0.5}));
-  EXPECT_EQ(both.worst, (std::vector<double>{0.5, 0.5, 0}));
+  EXPECT_TRUE(both.abstained);
+  EXPECT_EQ(both.best, (std::vector<double>{0, 0, 0}));
+  // Just beyond 2 delta the ends are named, each alone; the middle stands out from neither.
+  const Picks ends = pickBestWorst({0, 0.13, 0.26}, 0.125);
+  EXPECT_EQ(ends.best, (std::vector<double>{0, 0, 1}));
+  EXPECT_EQ(ends.worst, (std::vector<double>{1, 0, 0}));
 }
 
 TEST(Questionnaire, ALaterTrialReplacesThePickSoFar) {
@@ -130,11 +135,11 @@ std::vector<TrialRow> session(const std::vector<double>& comfort, const std::vec
 TEST(Questionnaire, BlockQuestionAndGeneralComfortOnAHandMadeSession) {
   Participant who;
   who.id = 1, who.style = style(1, 0, 0.4), who.comfort_pre = 4;  // delta 0.1
-  // Block means of (comfort + confidence) / 2: block 1 0.525, block 2 0.8, block 3 0.75.
+  // Block means of (comfort + confidence) / 2: block 1 0.53125, block 2 0.8, block 3 0.75.
   std::vector<double> c(13, 0.5), f(13, 0.5);
   c[8] = c[9] = 0.8, f[8] = f[9] = 0.8;
   for (int k : {10, 11, 12}) c[std::size_t(k)] = 0.7, f[std::size_t(k)] = 0.8;
-  c[1] = 0.9;  // trial 2 (HW) stands out in block 1: (0.9 + 0.5) / 2 = 0.7; the mean (7 * 0.5 + 0.7) / 8
+  c[1] = 1.0;  // trial 2 (HW) stands out in block 1: (1.0 + 0.5) / 2 = 0.75; the mean (7 * 0.5 + 0.75) / 8
   auto rows = session(c, f);
   const SessionAnswers s = answerSession(who, rows, 0.5);
   EXPECT_EQ(s.best_block, (std::vector<int>{2, 3}));  // 0.75 is within 0.1 of 0.8
@@ -156,11 +161,11 @@ TEST(Questionnaire, BlockQuestionAndGeneralComfortOnAHandMadeSession) {
     }
   }
   // General comfort after: pre 4 expects E = 0.75; the session's mean comfort is
-  // (7 * 0.5 + 0.9 + 2 * 0.8 + 3 * 0.7) / 13 = 8.1 / 13.
+  // (7 * 0.5 + 1.0 + 2 * 0.8 + 3 * 0.7) / 13 = 8.2 / 13.
   double mean = 0;
   for (double x : c) mean += x / 13;
   EXPECT_EQ(s.comfort_post, int(std::lround(4 + 0.5 * 4 * (mean - 0.75))));
-  EXPECT_EQ(s.comfort_post, 4);  // 4 + 2 (0.623 - 0.75) = 3.75
+  EXPECT_EQ(s.comfort_post, 4);  // 4 + 2 (0.631 - 0.75) = 3.76
   EXPECT_TRUE(s.dance_again);
   // Every block the same: the block question is abstained.
   auto flat = session(std::vector<double>(13, 0.6), std::vector<double>(13, 0.6));

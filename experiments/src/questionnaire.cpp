@@ -20,7 +20,10 @@ Picks pickBestWorst(const std::vector<double>& scores, double delta) {
   p.worst.assign(scores.size(), 0.0);
   const auto [lo, hi] = std::minmax_element(scores.begin(), scores.end());
   const double min = *lo, max = *hi;
-  if (max - min < delta) {
+  // A trial named best must stand out from one named worst by more than the participant's
+  // noise on each side (2 delta): below that nothing stands out and it names none. This also
+  // keeps a trial from being named best and worst at once.
+  if (max - min <= 2 * delta) {
     p.abstained = true;
     return p;
   }
