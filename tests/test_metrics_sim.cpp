@@ -114,20 +114,26 @@ TEST(MetricsSim, AStifferArmFeelsMoreForceUnderADisplacementCue) {
 }
 
 TEST(MetricsSim, NumbingTouchLowersAHandCuesConfidenceNotACounts) {
-  const TrialMetrics hw = trialMetrics("HW"), hw_numb = trialMetrics("HW", {{"human.haptic", "off"}});
-  const double sc = *trialMetrics("SC").confidence_proxy;
-  const double sc_numb = *trialMetrics("SC", {{"human.haptic", "off"}}).confidence_proxy;
-  std::cout << "confidence HW " << *hw.confidence_proxy << " HW numb " << *hw_numb.confidence_proxy << " SC " << sc
-            << " SC numb " << sc_numb << "\n";
+  // With its eyes open the follower sees the robot's foot leave and where it goes, and that
+  // settles its belief whatever it felt (posterior ~1 in every trial: docs/metrics.md), so touch
+  // is tested with the eyes closed: then HW's legibility rests on touch, SC's on the count.
+  const Settings eyes_closed = {{"human.visual", "off"}};
+  Settings numb = eyes_closed;
+  numb.push_back({"human.haptic", "off"});
+  const double hw = *trialMetrics("HW", eyes_closed).confidence_proxy;
+  const double hw_numb = *trialMetrics("HW", numb).confidence_proxy;
+  const double sc = *trialMetrics("SC", eyes_closed).confidence_proxy;
+  const double sc_numb = *trialMetrics("SC", numb).confidence_proxy;
+  std::cout << "confidence (eyes closed) HW " << hw << " HW numb " << hw_numb << " SC " << sc << " SC numb " << sc_numb
+            << "\n";
   // SC's count is heard: touch adds no cue to it, only the dance's own forces; they may tip a
   // step's hesitation or its review, one step of six at most: 1/6.
   EXPECT_NEAR(sc_numb, sc, 1.0 / 6);
-  // What touch buys is an earlier, surer choice: the Review of the step taken and the
-  // hesitation. A follower that emits neither commits once it has seen the robot's foot, with
-  // posterior 1 whatever it felt before (measured), so the Commit fallback cannot show it.
-  if (hw.confidence_terms->reviewed_steps == 0 || !(hw.confidence_terms->mean_hesitation_s > 0))
-    GTEST_SKIP() << "the follower emits no Review or first-percept time yet (issue 18's follower part)";
-  EXPECT_LT(*hw_numb.confidence_proxy, *hw.confidence_proxy);
+  // Touch carries some of HW's steps (measured 0.087: the hand displacement is the only haptic
+  // channel the follower reads, and HW's moves the hands little: docs/metrics.md); a numb
+  // follower that cannot see has nothing that starts a step and misses them all.
+  EXPECT_GT(hw, 0.0);
+  EXPECT_LT(hw_numb, hw);
 }
 
 TEST(MetricsSim, ConfidenceWithoutACueOrWithADescriptionIsNoConstant) {
@@ -141,9 +147,13 @@ TEST(MetricsSim, ConfidenceWithoutACueOrWithADescriptionIsNoConstant) {
 TEST(MetricsSim, FamiliarityRaisesConfidence) {
   // The follower's prior over the next step grows with the steps it has danced (human/
   // perception.h familiarity); nothing in the metrics reads it.
-  const double fresh = *trialMetrics("NS", {{"human.prior_exposure_steps", "0"}}).confidence_proxy;
-  const double practised = *trialMetrics("NS", {{"human.prior_exposure_steps", "300"}}).confidence_proxy;
-  std::cout << "confidence NS fresh " << fresh << " practised " << practised << "\n";
+  // With the eyes closed (the robot's feet settle every belief otherwise, see above), an SC
+  // follower has the count, which names a step only as well as it knows the pattern.
+  const double fresh =
+      *trialMetrics("SC", {{"human.prior_exposure_steps", "0"}, {"human.visual", "off"}}).confidence_proxy;
+  const double practised =
+      *trialMetrics("SC", {{"human.prior_exposure_steps", "300"}, {"human.visual", "off"}}).confidence_proxy;
+  std::cout << "confidence SC (eyes closed) fresh " << fresh << " practised " << practised << "\n";
   EXPECT_GT(practised, fresh);
 }
 
