@@ -390,6 +390,11 @@ TEST(FollowerSpeech, UnheardSpeechLeavesHandCuesToStartTheStep) {
     const auto& pp = p.perception;
     EXPECT_NEAR(d->first_percept_t, 0.5 + pp.haptic_hold_s + pp.displacement.delay_s, 3e-3 + 4 * pp.displacement.delay_sd_s);
     EXPECT_LE(d->first_percept_t, d->t);
+    // Deliberation's start: the percept that let it go. Without audio the hand cue itself; with
+    // it the count, which the hand cue (felt first) waited for.
+    if (audio) EXPECT_GT(d->go_t, d->first_percept_t + 0.05);
+    else EXPECT_EQ(d->go_t, d->first_percept_t);
+    EXPECT_LE(d->go_t, d->t);
   }
 }
 

@@ -124,6 +124,7 @@ struct HandBuilt {
   std::function<double(double)> dcm_error = [](double) { return 0.0; };   ///< |dcm - dcm_ref|, m
   std::function<double(double)> robot_hand_y = [](double) { return 0.0; };
   double review = 0.9, commit = 0.8, hesitation = 0.1;
+  double wait = 0;  ///< first percept -> the percept that let it start (go_t), s
   bool reviews = true, missed_last = false;
 
   void build() {
@@ -172,7 +173,8 @@ struct HandBuilt {
       // The follower decides 0.2 s after the robot's lift-off, with the other foot.
       const double td = kLift[k] + 0.2;
       TrialEvent d = event(td, Actor::Human, EventKind::Decision, 0, 1 - foot);
-      d.box_step = k + 1, d.confidence = 0.5, d.first_percept_t = td - hesitation;
+      d.box_step = k + 1, d.confidence = 0.5, d.first_percept_t = td - hesitation - wait;
+      d.go_t = td - hesitation;
       TrialEvent c = event(td + 0.05, Actor::Human, EventKind::Commit, 0, 1 - foot);
       c.box_step = k + 1, c.confidence = commit;
       r.events.push_back(d);
@@ -360,6 +362,14 @@ TEST(Metrics, ConfidenceIsTheReviewedPosteriorDiscountedByHesitation) {
   b.missed_last = false;
   b.hesitation = 0.5;
   EXPECT_NEAR(*b.metrics().confidence_proxy, 0.9 * std::exp(-0.5 / rt), 1e-12);
+  // Waiting for the leader's timing before the percept that lets it start is no doubt about
+  // the step: it is reported, not discounted.
+  b.hesitation = 0.1;
+  b.wait = 0.3;
+  m = b.metrics();
+  EXPECT_NEAR(*m.confidence_proxy, 0.9 * std::exp(-0.1 / rt), 1e-12);
+  EXPECT_NEAR(*m.confidence_terms->mean_wait_s, 0.4, 1e-9);
+  EXPECT_NEAR(*m.confidence_terms->mean_hesitation_s, 0.1, 1e-9);
 }
 
 TEST(Metrics, AChangedMindIsACorrectedStep) {

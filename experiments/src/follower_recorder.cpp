@@ -75,6 +75,7 @@ void FollowerRecorder::record(const human::FollowerEvent& fe) {
     e.confidence = fe.confidence;
     e.channel = fe.channel;
     e.first_percept_t = fe.first_percept_t;
+    e.go_t = fe.go_t;
     if (e.kind == EventKind::Commit && !steps_.empty()) {
       steps_.back().pattern_step = fe.step;
       steps_.back().confidence = fe.confidence;

@@ -36,6 +36,7 @@ std::vector<FollowerStepRecord> findFollowerSteps(const std::vector<TrialEvent>&
       FollowerStepRecord s;
       s.t_decision = e.t;
       s.first_percept_t = e.first_percept_t;
+      s.go_t = e.go_t;
       s.decision_box = e.box_step;
       steps.push_back(s);
     } else if (steps.empty()) {
@@ -73,8 +74,8 @@ ConfidenceTerms calcConfidenceTerms(const MetricsInput& in, std::optional<double
   const bool lags_apply = lags.size() == in.robot_steps.size();
   c.steps = int(in.robot_steps.size());
   c.wrong_steps = in.r.follower.wrong_steps;
-  double sum = 0, commit = 0, review = 0, hesitation = 0, discount = 0;
-  int answered = 0, committed = 0;
+  double sum = 0, commit = 0, review = 0, hesitation = 0, discount = 0, wait = 0;
+  int answered = 0, committed = 0, waited = 0;
   for (std::size_t k = 0; k < in.robot_steps.size(); ++k) {
     // Missed: the follower did not know what step to take in time (step_matching.cpp's lags).
     if (match[k] < 0 || (lags_apply && std::isnan(lags[k]))) {
@@ -82,7 +83,13 @@ ConfidenceTerms calcConfidenceTerms(const MetricsInput& in, std::optional<double
       continue;
     }
     const FollowerStepRecord& s = steps[std::size_t(match[k])];
-    const double tau = std::isnan(s.first_percept_t) ? 0.0 : std::max(0.0, s.t_decision - s.first_percept_t);
+    // Deliberation runs from the percept that let the follower start (go_t); before it, it
+    // waited for the leader's timing (a torso turn tells where, not when), which is no doubt
+    // about the step (Kiani et al. 2014's effect is deliberation time). Records without go_t
+    // (hand-built, older) count from the first percept.
+    const double from = std::isnan(s.go_t) ? s.first_percept_t : s.go_t;
+    const double tau = std::isnan(from) ? 0.0 : std::max(0.0, s.t_decision - from);
+    if (!std::isnan(s.first_percept_t)) wait += std::max(0.0, s.t_decision - s.first_percept_t), ++waited;
     const double h = std::exp(-tau / rt);
     double r = 0;
     if (!std::isnan(s.review_posterior)) {
@@ -99,6 +106,7 @@ ConfidenceTerms calcConfidenceTerms(const MetricsInput& in, std::optional<double
   if (committed) c.mean_commit_posterior = commit / committed;
   if (c.reviewed_steps) c.mean_review_posterior = review / c.reviewed_steps;
   if (answered) c.mean_hesitation_s = hesitation / answered, c.mean_hesitation_discount = discount / answered;
+  if (waited) c.mean_wait_s = wait / waited;
   if (c.steps) confidence = sum / c.steps;
   return c;
 }

@@ -58,7 +58,7 @@ std::optional<double> calcComfort(const ComfortTerms& c, bool fell);
 
 /// The follower's steps as its events tell them (metrics_confidence.cpp).
 struct FollowerStepRecord {
-  double t_decision = 0, first_percept_t = kNaN;
+  double t_decision = 0, first_percept_t = kNaN, go_t = kNaN;
   double t_lift = kNaN;
   int decision_box = 0, commit_box = 0;
   double commit_posterior = kNaN, review_posterior = kNaN;

@@ -59,6 +59,7 @@ nlohmann::json confidenceJson(const std::optional<ConfidenceTerms>& c) {
           {"mean_review_posterior", opt(t.mean_review_posterior)},
           {"mean_hesitation_s", opt(t.mean_hesitation_s)},
           {"mean_hesitation_discount", opt(t.mean_hesitation_discount)},
+          {"mean_wait_s", opt(t.mean_wait_s)},
           {"reviewed_steps", count(t.reviewed_steps)},
           {"corrected_steps", count(t.corrected_steps)},
           {"wrong_steps", count(t.wrong_steps)},

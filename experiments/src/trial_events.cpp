@@ -66,7 +66,9 @@ std::string formatHumanDetail(const TrialEvent& e) {
     detail << " box_step=" << e.box_step << " confidence=" << std::setprecision(3) << e.confidence;
   if (e.kind == EventKind::Decision || e.kind == EventKind::Commit) detail << " channel=" << human::toString(e.channel);
   if (e.kind == EventKind::Decision && std::isfinite(e.first_percept_t))
-    detail << " hesitation_s=" << std::setprecision(3) << e.t - e.first_percept_t;
+    detail << " waited_s=" << std::setprecision(3) << e.t - e.first_percept_t;
+  if (e.kind == EventKind::Decision && std::isfinite(e.go_t))
+    detail << " hesitation_s=" << std::setprecision(3) << e.t - e.go_t;
   return detail.str();
 }
 

@@ -138,6 +138,7 @@ void Follower::decide(const FollowerInput& in, FollowerOutput& out) {
     if (!go_ && pc.channel != PerceptChannel::Torso && !(haptic && heard_speech_)) {
       go_ = true;
       go_since_ = t;
+      go_percept_t_ = pc.t;
       go_channel_ = pc.channel;
     }
   }
@@ -147,7 +148,7 @@ void Follower::decide(const FollowerInput& in, FollowerOutput& out) {
     balance_.startStep(step_foot_, stepTarget(h), t);
     stepping_ = true;
     out.events.push_back(
-        {t, FollowerEventKind::Decision, h, step_foot_, decision_.confidence(), go_channel_, first_percept_t_});
+        {t, FollowerEventKind::Decision, h, step_foot_, decision_.confidence(), go_channel_, first_percept_t_, go_percept_t_});
   }
   if (stepping_) {
     const int h = decision_.bestForFoot(pattern_, step_foot_);

@@ -101,6 +101,9 @@ struct ConfidenceTerms {
   int steps = 0;  ///< robot steps that lifted off (the mean's denominator)
   std::optional<double> mean_commit_posterior, mean_review_posterior, mean_hesitation_s;
   std::optional<double> mean_hesitation_discount;
+  /// Mean time from the first percept of a step to its decision (waiting for the leader's
+  /// timing included; descriptive), s.
+  std::optional<double> mean_wait_s;
   int reviewed_steps = 0, corrected_steps = 0, wrong_steps = 0, missed_steps = 0;
 };
 

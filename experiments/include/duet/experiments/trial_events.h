@@ -38,6 +38,8 @@ struct TrialEvent {
   double confidence = 0;
   /// Decision: when the step's first percept reached the follower's decision, s (NaN: none).
   double first_percept_t = std::numeric_limits<double>::quiet_NaN();
+  /// Decision: when the percept that let it start arrived, s (human::FollowerEvent::go_t).
+  double go_t = std::numeric_limits<double>::quiet_NaN();
   /// Decision, Commit: the channel whose percept triggered the step.
   human::PerceptChannel channel = human::PerceptChannel::None;
   std::string text;       ///< Speech: the words spoken

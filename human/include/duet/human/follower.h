@@ -102,6 +102,10 @@ struct FollowerEvent {
   /// Decision: when the first percept of this step reached the decision, s (NaN: none); the
   /// follower hesitated t - first_percept_t.
   double first_percept_t = std::numeric_limits<double>::quiet_NaN();
+  /// Decision: when the percept that let it start (`channel`'s) arrived, s. Before it the
+  /// follower waits for the leader's timing (a torso turn tells where, not when; a hand cue
+  /// waits for announced speech); from it on it deliberates: hesitation = t - go_t.
+  double go_t = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct FollowerOutput {
@@ -170,7 +174,8 @@ class Follower {
   bool have_com_prev_ = false;
   // Step cycle: percepts stimulated after window_start_ count for the next step.
   double window_start_ = -1e9;
-  double go_since_ = 0;  ///< when the first percept of this step arrived
+  double go_since_ = 0;  ///< the tick at which a percept let this step start
+  double go_percept_t_ = 0;  ///< that percept's arrival time (FollowerEvent::go_t)
   bool go_ = false, stepping_ = false;
   bool heard_speech_ = false;  ///< the robot speaks before its steps in this trial
   PerceptChannel go_channel_ = PerceptChannel::None;
