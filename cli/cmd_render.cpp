@@ -17,6 +17,7 @@
 
 #include "progress.h"
 #include "command.h"
+#include "trial_options.h"
 #include "duet/experiments/config.h"
 #include "duet/experiments/trial.h"
 #include "duet/experiments/trial_folder.h"
@@ -38,9 +39,7 @@ struct RenderCliOptions {
   std::string urdf = robot::defaultRobotUrdf();
   std::string mass_model = "paper";
   std::string signals;
-  std::string partner;  ///< empty: trial.partner from the configuration
-  double duration = -1;
-  int seed = -1;
+  std::shared_ptr<TrialKeyOptions> keys = std::make_shared<TrialKeyOptions>();  ///< --partner, --duration, --seed
   std::string config;
   std::vector<std::string> sets;
   std::string out;
@@ -252,13 +251,7 @@ render::VideoParams checkVideoOptions(const RenderCliOptions& o) {
 
 /// The trial's parameters, built and checked as duet trial builds them.
 experiments::TrialParams buildRenderTrial(const RenderCliOptions& o) {
-  if (!o.partner.empty() && o.partner != "none" && o.partner != "human")
-    throw InputError("--partner: '" + o.partner + "' is not one of human, none");
-  std::vector<std::pair<std::string, std::string>> extra;
-  if (o.duration >= 0) extra.emplace_back("trial.duration_s", std::to_string(o.duration));
-  if (!o.partner.empty()) extra.emplace_back("trial.partner", o.partner);
-  if (o.seed >= 0) extra.emplace_back("trial.seed", std::to_string(o.seed));
-  return experiments::buildTrialParams(o.signals, o.config, o.sets, extra);
+  return experiments::buildTrialParams(o.signals, o.config, o.sets, trialKeyOverrides(*o.keys));
 }
 
 /// ffmpeg (and espeak-ng for a speech track) must be there before the trial runs.
@@ -382,8 +375,8 @@ int runRender(const RenderCliOptions& o) {
 void printRenderBench(std::ostream& out, double duration_s) {
   RenderCliOptions o;
   o.signals = "HW";
-  o.partner = "none";
-  o.duration = duration_s;
+  o.keys->partner = "none";
+  o.keys->duration = duration_s;
   o.audio = "off";
   const fs::path dir = fs::temp_directory_path() / ("duet_render_bench_" + std::to_string(::getpid()));
   o.out = dir.string();
@@ -407,9 +400,7 @@ void addRenderCommand(CLI::App& app, CommandList& list) {
   cmd->add_option("--urdf", o->urdf, "robot URDF file")->capture_default_str();
   cmd->add_option("--mass-model", o->mass_model, "paper or urdf")->capture_default_str();
   cmd->add_option("--signals", o->signals, "NS, or HW, HD, TR, SC, SD joined by +")->required();
-  cmd->add_option("--partner", o->partner, "human or none: sets trial.partner");
-  cmd->add_option("--duration", o->duration, "trial.duration_s (stepping time, s)");
-  cmd->add_option("--seed", o->seed, "trial.seed");
+  addTrialKeyOptions(cmd, o->keys);
   cmd->add_option("--config", o->config, "YAML file of configuration keys");
   cmd->add_option("--set", o->sets, "KEY=VALUE (repeatable)");
   cmd->add_option("--out", o->out, "output directory (video.mp4 and the trial's files)")->required();

@@ -2,14 +2,16 @@
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
-#include <yaml-cpp/yaml.h>
 
-#include <memory>
 #include <iostream>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "command.h"
+#include "model_options.h"
 #include "progress.h"
+#include "trial_options.h"
 #include "duet/experiments/bench.h"
 #include "duet/experiments/config.h"
 #include "duet/experiments/metrics.h"
@@ -25,24 +27,11 @@
 namespace {
 
 using nlohmann::json;
+using duet::cli::ModelOptions;
+using duet::cli::addModelOptions;
+using duet::cli::loadModel;
 
 json vec(const SimTK::Vec3& v) { return json::array({v[0], v[1], v[2]}); }
-
-struct ModelOptions {
-  std::string urdf = duet::robot::defaultRobotUrdf();
-  std::string mass_model = "paper";
-};
-
-void addModelOptions(CLI::App* cmd, ModelOptions& o) {
-  cmd->add_option("--urdf", o.urdf, "robot URDF file")->capture_default_str();
-  cmd->add_option("--mass-model", o.mass_model,
-                  "paper: the study's 76 kg; urdf: the description's 68.63 kg")
-      ->capture_default_str();
-}
-
-std::shared_ptr<const duet::robot::RobotModel> loadModel(const ModelOptions& o) {
-  return duet::robot::RobotModel::load(o.urdf, duet::robot::parseMassModel(o.mass_model));
-}
 
 int runModel(const ModelOptions& o, bool as_json) {
   const auto summary = duet::robot::calcModelSummary(loadModel(o));
@@ -77,7 +66,7 @@ json standingJson(const duet::experiments::StandingResult& r) {
 }
 
 int runStand(const ModelOptions& o, double duration) {
-  if (!(duration > 0)) throw duet::InputError("--duration: " + std::to_string(duration) + " must be > 0");
+  duet::cli::requirePositiveDuration(duration);
   duet::experiments::StandingParams p;
   p.duration_s = duration;
   duet::cli::ProgressLine progress("standing");
@@ -143,101 +132,6 @@ int runBench(const ModelOptions& o, double duration, double walk_duration, doubl
   return 0;
 }
 
-struct WalkOptions {
-  double duration = 30.0;
-  std::string out;
-  std::string stabilizer = "on";
-  std::string footsteps;
-  // Defaults come from the parameter structs (one place for each).
-  double step_time = duet::robot::GaitParams{}.step_s;
-  double double_support = duet::robot::GaitParams{}.double_support_s;
-  double pelvis_height = duet::robot::WalkingParams{}.pelvis_height_m;
-  std::vector<double> hand_force;  ///< fx fy fz on each hand, N, world
-  std::vector<double> push;        ///< fx fy fz t duration on the pelvis
-  double torso_yaw_amplitude = 0, elbow_amplitude = 0;
-};
-
-std::vector<duet::robot::StepCommand> readFootsteps(const std::string& path) {
-  YAML::Node doc;
-  try {
-    doc = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw duet::InputError(path + ": cannot open file");
-  } catch (const YAML::Exception& e) {
-    throw duet::InputError(path + ": " + e.what());
-  }
-  if (!doc.IsSequence()) throw duet::InputError(path + ": expected a list of steps");
-  std::vector<duet::robot::StepCommand> steps;
-  for (std::size_t i = 0; i < doc.size(); ++i) {
-    const YAML::Node& n = doc[i];
-    const std::string where = path + ": step " + std::to_string(i + 1);
-    duet::robot::StepCommand c;
-    try {
-      for (const auto& kv : n) {
-        const std::string key = kv.first.as<std::string>();
-        if (key == "foot") {
-          const std::string foot = kv.second.as<std::string>();
-          if (foot != "left" && foot != "right")
-            throw duet::InputError(where + ": foot '" + foot + "' is not left or right");
-          c.foot = foot == "left" ? duet::robot::Foot::Left : duet::robot::Foot::Right;
-        } else if (key == "dx") {
-          c.dx = kv.second.as<double>();
-        } else if (key == "dy") {
-          c.dy = kv.second.as<double>();
-        } else if (key == "dyaw") {
-          c.dyaw = kv.second.as<double>();
-        } else {
-          throw duet::InputError(where + ": unknown key '" + key + "'");
-        }
-      }
-    } catch (const YAML::Exception& e) {
-      throw duet::InputError(where + ": " + e.what());
-    }
-    steps.push_back(c);
-  }
-  return steps;
-}
-
-int runWalkCommand(const ModelOptions& o, const WalkOptions& w) {
-  if (w.out.empty()) throw duet::InputError("--out: an output directory is required");
-  duet::experiments::requireWritableOutput(w.out);
-  if (!(w.duration > 0)) throw duet::InputError("--duration: must be > 0");
-  duet::experiments::TrialParams p;
-  p.duration_s = w.duration;
-  p.walking.gait.step_s = w.step_time;
-  p.walking.gait.double_support_s = w.double_support;
-  p.walking.pelvis_height_m = w.pelvis_height;
-  if (w.stabilizer != "on" && w.stabilizer != "off")
-    throw duet::InputError("--stabilizer: '" + w.stabilizer + "' is not on or off");
-  p.walking.stabilizer.enabled = w.stabilizer == "on";
-  if (!w.footsteps.empty()) p.footsteps = readFootsteps(w.footsteps);
-  if (!w.hand_force.empty()) {
-    if (w.hand_force.size() != 3) throw duet::InputError("--hand-force: expected FX,FY,FZ");
-    for (const char* hand : duet::robot::ReemcNames::hand)
-      p.forces.push_back({hand, SimTK::Vec3(0.13, 0.02, 0),
-                          SimTK::Vec3(w.hand_force[0], w.hand_force[1], w.hand_force[2])});
-  }
-  if (!w.push.empty()) {
-    if (w.push.size() != 5 || !(w.push[4] > 0))
-      throw duet::InputError("--push: expected FX,FY,FZ,T,DURATION with DURATION > 0");
-    p.forces.push_back({duet::robot::ReemcNames::base, SimTK::Vec3(0),
-                        SimTK::Vec3(w.push[0], w.push[1], w.push[2]), w.push[3], w.push[3] + w.push[4]});
-  }
-  p.torso_yaw_amplitude_rad = w.torso_yaw_amplitude;
-  p.elbow_amplitude_rad = w.elbow_amplitude;
-  duet::cli::ProgressLine progress("walking");
-  const auto r = duet::experiments::runTrial(loadModel(o), p, [&](double f) { progress.update(f); });
-  progress.finish();
-  duet::experiments::writeTrialOutputs(r, p, w.out);
-  std::cout << "steps " << r.robot_steps << (r.fell ? ", FELL at " + std::to_string(*r.fall_time_s) + " s" : "")
-            << ", max landing error " << r.max_landing_error_m * 1e3 << " mm / "
-            << r.max_landing_yaw_error_rad * 180 / SimTK::Pi << " deg, ZMP in support "
-            << 100 * r.zmp_in_support_fraction << "%, max trunk tilt "
-            << r.max_trunk_tilt_rad * 180 / SimTK::Pi << " deg, max stance slide "
-            << r.max_stance_slide_m * 1e3 << " mm, " << r.real_time_factor << "x real time\n";
-  return 0;
-}
-
 struct HumanOptions {
   double height = 1.70, mass = 65;
   std::string sex = "female";
@@ -267,30 +161,17 @@ int runHuman(const HumanOptions& h) {
 
 struct TrialOptions {
   std::string signals;
-  std::string partner;  ///< empty: trial.partner from the configuration (human by default)
-  double duration = -1;
-  int seed = -1;
+  std::shared_ptr<duet::cli::TrialKeyOptions> keys = std::make_shared<duet::cli::TrialKeyOptions>();
   std::string config;
   std::vector<std::string> sets;
   std::string out;
 };
 
-/// The command's own options as configuration assignments, applied after --config and --set.
-std::vector<std::pair<std::string, std::string>> trialOverrides(const TrialOptions& t) {
-  if (!t.partner.empty() && t.partner != "none" && t.partner != "human")
-    throw duet::InputError("--partner: '" + t.partner + "' is not one of human, none");
-  std::vector<std::pair<std::string, std::string>> extra;
-  if (t.duration >= 0) extra.emplace_back("trial.duration_s", std::to_string(t.duration));
-  if (!t.partner.empty()) extra.emplace_back("trial.partner", t.partner);
-  if (t.seed >= 0) extra.emplace_back("trial.seed", std::to_string(t.seed));
-  return extra;
-}
-
 int runTrialCommand(const ModelOptions& o, const TrialOptions& t) {
   if (t.out.empty()) throw duet::InputError("--out: an output directory is required");
   duet::experiments::requireWritableOutput(t.out);
   const duet::experiments::TrialParams p =
-      duet::experiments::buildTrialParams(t.signals, t.config, t.sets, trialOverrides(t));
+      duet::experiments::buildTrialParams(t.signals, t.config, t.sets, duet::cli::trialKeyOverrides(*t.keys));
   duet::cli::ProgressLine progress("trial");
   const auto record =
       duet::experiments::runTrialFolder(loadModel(o), p, t.out, {}, [&](double f) { progress.update(f); });
@@ -337,33 +218,12 @@ void addStandCommand(CLI::App& app, duet::cli::CommandList& list, ModelOptions& 
   list.push_back({cmd, [&model_options, duration] { return runStand(model_options, *duration); }});
 }
 
-void addWalkCommand(CLI::App& app, duet::cli::CommandList& list, ModelOptions& model_options) {
-  auto* cmd = app.add_subcommand("walk", "the robot alone loops the box step");
-  addModelOptions(cmd, model_options);
-  auto o = std::make_shared<WalkOptions>();
-  cmd->add_option("--duration", o->duration, "stepping time, s (one step per step time)")->capture_default_str();
-  cmd->add_option("--out", o->out, "output directory")->required();
-  cmd->add_option("--stabilizer", o->stabilizer, "on or off")->capture_default_str();
-  cmd->add_option("--footsteps", o->footsteps,
-                  "YAML list of steps {foot: left|right, dx, dy, dyaw} instead of the box step");
-  cmd->add_option("--step-time", o->step_time, "s per step")->capture_default_str();
-  cmd->add_option("--double-support", o->double_support, "s of each step in double support")->capture_default_str();
-  cmd->add_option("--pelvis-height", o->pelvis_height, "pelvis height while walking, m")->capture_default_str();
-  cmd->add_option("--hand-force", o->hand_force, "constant force on each hand, N (world): FX,FY,FZ")->delimiter(',');
-  cmd->add_option("--push", o->push, "push on the pelvis: FX,FY,FZ,T,DURATION (N, s)")->delimiter(',');
-  cmd->add_option("--torso-yaw-amplitude", o->torso_yaw_amplitude, "torso yaw oscillation at the step rate, rad");
-  cmd->add_option("--elbow-amplitude", o->elbow_amplitude, "elbow oscillation at the step rate, rad");
-  list.push_back({cmd, [&model_options, o] { return runWalkCommand(model_options, *o); }});
-}
-
 void addTrialCommand(CLI::App& app, duet::cli::CommandList& list, ModelOptions& model_options) {
   auto* cmd = app.add_subcommand("trial", "one trial of the study with the given signals");
   addModelOptions(cmd, model_options);
   auto o = std::make_shared<TrialOptions>();
   cmd->add_option("--signals", o->signals, "NS, or HW, HD, TR, SC, SD joined by +")->required();
-  cmd->add_option("--partner", o->partner, "human (default) or none: sets trial.partner");
-  cmd->add_option("--duration", o->duration, "trial.duration_s (stepping time, s)");
-  cmd->add_option("--seed", o->seed, "trial.seed");
+  duet::cli::addTrialKeyOptions(cmd, o->keys);
   cmd->add_option("--config", o->config, "YAML file of configuration keys");
   cmd->add_option("--set", o->sets, "KEY=VALUE (repeatable), e.g. signal.f_d=2");
   cmd->add_option("--out", o->out, "output directory")->required();
@@ -387,6 +247,31 @@ void addBenchCommand(CLI::App& app, duet::cli::CommandList& list, ModelOptions& 
   list.push_back({cmd, [&model_options, o] {
                     return runBench(model_options, o->standing_s, o->walk_s, o->trial_s, o->render_s);
                   }});
+}
+
+/// "duet 0.1.0 (commit abc1234)": the project version and the commit the build was configured
+/// from (cli/CMakeLists.txt).
+std::string versionText() {
+  return std::string("duet ") + DUET_VERSION + " (commit " + DUET_GIT_COMMIT + ")";
+}
+
+/// The subcommands' names, comma-separated, in the order they were added.
+std::string commandNames(const CLI::App& app) {
+  std::string names;
+  for (const CLI::App* c : app.get_subcommands([](const CLI::App*) { return true; }))
+    names += (names.empty() ? "" : ", ") + c->get_name();
+  return names;
+}
+
+/// The first word of the command line if it is not an option and names no subcommand, else "".
+/// (CLI11 would take it as an unexpected positional and only say a subcommand is required.)
+std::string unknownCommand(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2) return "";
+  const std::string first = argv[1];
+  if (first.empty() || first[0] == '-') return "";
+  for (const CLI::App* c : app.get_subcommands([](const CLI::App*) { return true; }))
+    if (c->check_name(first)) return "";
+  return first;
 }
 
 /// Runs the subcommand given; maps bad input to exit 2 and other failures to 1.
@@ -414,7 +299,7 @@ int main(int argc, char** argv) {
   addModelCommand(app, commands, model_options);
   addHumanCommand(app, commands);
   addStandCommand(app, commands, model_options);
-  addWalkCommand(app, commands, model_options);
+  duet::cli::addWalkCommand(app, commands, model_options);
   addTrialCommand(app, commands, model_options);
   addBenchCommand(app, commands, model_options);
   duet::cli::addSweepCommand(app, commands);
@@ -422,12 +307,28 @@ int main(int argc, char** argv) {
   duet::cli::addPlotCommand(app, commands);
   duet::cli::addReportCommand(app, commands);
   duet::cli::addRenderCommand(app, commands);
+  duet::cli::addConfigCommand(app, commands);
+  app.set_version_flag("--version", versionText(), "print the version and the commit it was built from");
+  if (const std::string bad = unknownCommand(app, argc, argv); !bad.empty()) {
+    std::cerr << "duet: unknown command '" << bad << "' (commands: " << commandNames(app) << ")\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::RequiredError& e) {
+    // CLI11 says "A subcommand is required" for `duet` alone: say which ones there are.
+    if (app.get_subcommands().empty()) {
+      std::cerr << "duet: a command is required (commands: " << commandNames(app) << ")\n";
+      return 2;
+    }
+    std::cerr << "duet: " << e.what() << "\n";
+    return 2;
   } catch (const CLI::ParseError& e) {
     std::cerr << "duet: " << e.what() << "\n";
     return 2;

@@ -12,6 +12,8 @@ add_library(duet_experiments
   src/trial_outputs.cpp
   src/trial_folder.cpp
   src/config.cpp
+  src/config_keys.cpp
+  src/config_listing.cpp
   src/metrics.cpp
   src/metrics_channels.cpp
   src/metrics_comfort.cpp

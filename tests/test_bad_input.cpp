@@ -11,10 +11,12 @@
 #include <fstream>
 #include <initializer_list>
 #include <iterator>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "duet/experiments/config.h"
 #include "duet/input_error.h"
 #include "duet/multibody/builder.h"
 #include "duet/robot/robot.h"
@@ -177,6 +179,79 @@ TEST(BadInput, UnknownMassModel) {
 
 TEST(BadInput, UnknownCliOption) {
   expectCliRejects(runCli({"model", "--no-such-option", "--json"}), {"--no-such-option"});
+}
+
+// ---- the strict command line: given values are checked, unknown commands named ----------
+
+TEST(BadInput, NonPositiveDurationAndNegativeSeedAreRejected) {
+  TempDir dir;
+  const std::string out = (dir.path() / "run").string();
+  // Each exits before any simulation, naming the option; -1 used to mean "unset" internally.
+  expectCliRejects(runCli({"trial", "--signals", "HW", "--duration", "-3", "--out", out}), {"--duration", "-3"});
+  expectCliRejects(runCli({"trial", "--signals", "HW", "--duration", "0", "--out", out}), {"--duration", "0"});
+  expectCliRejects(runCli({"trial", "--signals", "HW", "--seed", "-5", "--out", out}), {"--seed", "-5"});
+  expectCliRejects(runCli({"render", "--signals", "HW", "--duration", "-3", "--out", out}), {"--duration", "-3"});
+  expectCliRejects(runCli({"render", "--signals", "HW", "--seed", "-5", "--out", out}), {"--seed", "-5"});
+  expectCliRejects(runCli({"walk", "--duration", "-1", "--out", out}), {"--duration", "-1"});
+  expectCliRejects(runCli({"stand", "--duration", "0"}), {"--duration", "0"});
+  EXPECT_FALSE(fs::exists(out)) << "a rejected command wrote its output folder";
+}
+
+TEST(BadInput, VersionPrintsTheVersionAndCommit) {
+  const CliRun run = runCli({"--version"});
+  EXPECT_EQ(run.code, 0) << run.err;
+  EXPECT_EQ(run.err, "");
+  // cli/CMakeLists.txt: PROJECT_VERSION and `git describe --always --dirty`, or "unknown".
+  EXPECT_TRUE(std::regex_match(run.out, std::regex("duet [0-9]+\\.[0-9]+\\.[0-9]+ \\(commit [^ ()]+\\)\n")))
+      << run.out;
+}
+
+TEST(BadInput, UnknownCommandIsNamedWithTheCommands) {
+  expectCliRejects(runCli({"frobnicate"}), {"unknown command 'frobnicate'", "trial", "render", "config"});
+  expectCliRejects(runCli({}), {"command is required", "trial", "config"});
+}
+
+TEST(BadInput, RenamedConfigurationKeyNamesTheNewOne) {
+  TempDir dir;
+  expectCliRejects(runCli({"trial", "--signals", "HW", "--set", "hands.normal_stiffness_N_per_m=1e4", "--out",
+                           (dir.path() / "run").string()}),
+                   {"hands.normal_stiffness_N_per_m", "hands.stiffness_N_per_m"});
+}
+
+// ---- duet config --------------------------------------------------------------------------
+
+TEST(ConfigCli, JsonListsEveryKeyWithItsFields) {
+  const CliRun run = runCli({"config", "--json"});
+  ASSERT_EQ(run.code, 0) << run.err;
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  const auto names = duet::experiments::configKeyNames();
+  ASSERT_EQ(j.size(), names.size());
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const auto& k = j.at(i);
+    EXPECT_EQ(k.at("key"), names[i]);
+    for (const char* field : {"default", "unit", "meaning"})
+      EXPECT_FALSE(k.at(field).get<std::string>().empty()) << names[i] << " " << field;
+    EXPECT_NE(k.contains("range"), k.contains("choices")) << names[i];  // one or the other
+  }
+}
+
+TEST(ConfigCli, YamlTemplateReproducesTheDefaults) {
+  // duet config --yaml > f; what duet trial --config f would build equals the defaults.
+  TempDir dir;
+  const std::string path = (dir.path() / "defaults.yaml").string();
+  const CliRun run = runCli({"config", "--yaml"});
+  ASSERT_EQ(run.code, 0) << run.err;
+  std::ofstream(path) << run.out;
+  using duet::experiments::buildTrialParams;
+  using duet::experiments::resolvedConfig;
+  EXPECT_EQ(resolvedConfig(buildTrialParams("HW", path, {})), resolvedConfig(buildTrialParams("HW", "", {})));
+}
+
+TEST(ConfigCli, MarkdownIsDocsConfigurationMd) {
+  const CliRun run = runCli({"config", "--markdown"});
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_EQ(run.out, readText(std::string(DUET_TEST_DATA) + "/../../docs/configuration.md"));
+  expectCliRejects(runCli({"config", "--json", "--yaml"}), {"--json", "--yaml"});
 }
 
 // ---- the good model, for contrast --------------------------------------------------------

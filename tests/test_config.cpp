@@ -1,12 +1,17 @@
 // Configuration keys: --set, YAML files (nested and dotted), errors naming the key.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <set>
+#include <sstream>
 #include <vector>
 
 #include "duet/experiments/config.h"
 #include "duet/input_error.h"
+#include "duet/io.h"
+
+#include "support/duet_test_support.h"
 
 namespace {
 
@@ -108,6 +113,128 @@ TEST(Config, EachKeySetsItsOwnField) {
       EXPECT_EQ(value, base.at(k)) << "setting " << key << "=" << v << " also changed " << k;
     }
   }
+}
+
+// ---- the key table: what `duet config` lists ----------------------------------------------
+
+TEST(ConfigTable, EveryKeyHasDefaultUnitRangeAndMeaning) {
+  const auto defaults = resolvedConfig(defaultTrialParams());
+  const auto info = configKeyInfo();
+  ASSERT_EQ(info.size(), configKeyNames().size());
+  for (const ConfigKeyInfo& k : info) {
+    SCOPED_TRACE(k.key);
+    EXPECT_EQ(k.default_value, defaults.at(k.key));
+    EXPECT_FALSE(k.unit.empty());
+    EXPECT_FALSE(k.meaning.empty());
+    EXPECT_EQ(k.meaning.find('\n'), std::string::npos);
+    EXPECT_FALSE(k.rangeText().empty());
+    if (!k.choices.empty()) {
+      EXPECT_EQ(k.unit, "-");  // a choice of words has no unit
+      EXPECT_NE(std::find(k.choices.begin(), k.choices.end(), k.default_value), k.choices.end());
+    } else {
+      EXPECT_NE(k.unit, "-");
+      // The default lies inside the range the key enforces.
+      const double v = duet::parseNumber(k.key, k.default_value);
+      EXPECT_TRUE(k.min_exclusive ? v > k.min : v >= k.min) << v << " vs " << k.rangeText();
+      EXPECT_LE(v, k.max) << k.rangeText();
+      if (k.integer) {
+        EXPECT_EQ(v, std::floor(v));
+      }
+    }
+  }
+}
+
+/// Whether `key=value` is accepted (an InputError must name the key).
+bool accepts(const std::string& key, double value) {
+  TrialParams p = defaultTrialParams();
+  try {
+    applySetting(p, key, duet::formatSignificant(value, 17));
+  } catch (const duet::InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(key + ": ", 0), 0u) << e.what();
+    return false;
+  }
+  return true;
+}
+
+TEST(ConfigTable, NumbersAreCheckedAgainstTheirListedRange) {
+  // At a finite bound the key accepts (or, exclusive, rejects) the bound itself, and rejects a
+  // value 1% of the bound's magnitude (at least 1e-3) beyond it: the listed range is the one enforced.
+  for (const ConfigKeyInfo& k : configKeyInfo()) {
+    if (!k.choices.empty()) continue;
+    SCOPED_TRACE(k.key);
+    const auto beyond = [&](double bound) { return std::max(0.01 * std::abs(bound), k.integer ? 1.0 : 1e-3); };
+    if (std::isfinite(k.min)) {
+      EXPECT_EQ(accepts(k.key, k.min), !k.min_exclusive);
+      EXPECT_FALSE(accepts(k.key, k.min - beyond(k.min)));
+    }
+    if (std::isfinite(k.max)) {
+      EXPECT_TRUE(accepts(k.key, k.max));
+      EXPECT_FALSE(accepts(k.key, k.max + beyond(k.max)));
+    }
+    if (k.integer) {
+      EXPECT_FALSE(accepts(k.key, std::stod(k.default_value) + 0.5));
+    }
+  }
+}
+
+TEST(ConfigTable, ARenamedKeyNamesItsReplacement) {
+  const auto renamed = renamedConfigKeys();
+  ASSERT_FALSE(renamed.empty());
+  const auto names = configKeyNames();
+  for (const auto& [old_name, new_name] : renamed) {
+    EXPECT_EQ(std::find(names.begin(), names.end(), old_name), names.end()) << old_name << " is still a key";
+    EXPECT_NE(std::find(names.begin(), names.end(), new_name), names.end()) << new_name << " is no key";
+    TrialParams p = defaultTrialParams();
+    const std::string what = expectError(p, old_name + "=1000");
+    EXPECT_NE(what.find(old_name), std::string::npos) << what;
+    EXPECT_NE(what.find(new_name), std::string::npos) << what;
+  }
+}
+
+TEST(ConfigTable, YamlTemplateSetsEveryKeyToItsDefault) {
+  // Start from a configuration where every key differs from its default: applying the template
+  // must bring every one back, so it names every key, in a form --config reads.
+  TrialParams p = defaultTrialParams();
+  for (const std::string& key : configKeyNames()) {
+    const std::string v = findOtherValue(key);
+    ASSERT_FALSE(v.empty()) << key;
+    applySetting(p, key, v);
+  }
+  const auto defaults = resolvedConfig(defaultTrialParams());
+  ASSERT_NE(resolvedConfig(p), defaults);
+  duet::test::TempDir dir("config_yaml");
+  const std::string path = (dir.path() / "defaults.yaml").string();
+  {
+    std::ofstream f(path);
+    writeConfigKeys(f, ConfigListFormat::Yaml);
+  }
+  applyConfigFile(p, path);
+  EXPECT_EQ(resolvedConfig(p), defaults);
+  // And through the trial's own setup, as `duet trial --config FILE` builds it.
+  EXPECT_EQ(resolvedConfig(buildTrialParams("HW", path, {})), resolvedConfig(buildTrialParams("HW", "", {})));
+}
+
+TEST(ConfigTable, DocsConfigurationMdIsTheGeneratedTable) {
+  const std::string path = std::string(DUET_TEST_DATA) + "/../../docs/configuration.md";
+  std::ostringstream generated;
+  writeConfigKeys(generated, ConfigListFormat::Markdown);
+  EXPECT_EQ(duet::test::readText(path), generated.str())
+      << "docs/configuration.md is stale: regenerate it with `duet config --markdown > docs/configuration.md`";
+}
+
+TEST(ConfigTable, TextListingHasOneLinePerKey) {
+  std::ostringstream text;
+  writeConfigKeys(text, ConfigListFormat::Text);
+  std::istringstream lines(text.str());
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line.rfind("key ", 0), 0u) << line;  // the header
+  for (const ConfigKeyInfo& k : configKeyInfo()) {
+    ASSERT_TRUE(std::getline(lines, line));
+    EXPECT_EQ(line.rfind(k.key + " ", 0), 0u) << line;
+    EXPECT_NE(line.find(k.meaning), std::string::npos) << line;
+  }
+  EXPECT_FALSE(std::getline(lines, line)) << "extra line: " << line;
 }
 
 }  // namespace

@@ -1,7 +1,10 @@
 #pragma once
 // Trial configuration by dotted keys (shared/spec/interfaces.md): one table of keys, used by a
-// YAML file (--config), by --set KEY=VALUE, and to write the resolved configuration.
+// YAML file (--config), by --set KEY=VALUE, to write the resolved configuration, and to list
+// every key with its default, unit, range and meaning (`duet config`, docs/configuration.md).
 
+#include <iosfwd>
+#include <limits>
 #include <map>
 #include <string>
 #include <utility>
@@ -15,7 +18,7 @@ namespace duet::experiments {
 TrialParams defaultTrialParams();
 
 /// Sets one key from its text value. @throws duet::InputError ("KEY: 'VALUE' ...") for an unknown
-/// key, a malformed or non-finite number, or a value out of its range.
+/// (or renamed) key, a malformed or non-finite number, or a value out of its range.
 void applySetting(TrialParams& p, const std::string& key, const std::string& value);
 /// "KEY=VALUE" as given to --set. @throws duet::InputError without '='.
 void applySetting(TrialParams& p, const std::string& assignment);
@@ -26,6 +29,40 @@ void applyConfigFile(TrialParams& p, const std::string& path);
 std::map<std::string, std::string> resolvedConfig(const TrialParams& p);
 /// The configuration keys in table order.
 std::vector<std::string> configKeyNames();
+
+/// What the key table says about one key.
+struct ConfigKeyInfo {
+  std::string key;
+  std::string default_value;  ///< as resolvedConfig writes it for defaultTrialParams()
+  /// SI unit ("m", "N", "s", "rad", "Hz", "N/m", ...); "1" dimensionless; "-" a choice of words.
+  std::string unit;
+  std::vector<std::string> choices;  ///< the words a choice key accepts; empty for a number
+  /// A number's accepted interval (infinite: unbounded on that side); the key rejects the rest.
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  bool min_exclusive = false;  ///< (min, max] instead of [min, max]
+  bool integer = false;        ///< whole numbers only
+  std::string range_note;      ///< a further check against another key, done before a run
+  std::string meaning;         ///< one line
+  /// The range as text: "0..0.3", ">= 0", "> 0", "integer 1..100", "finite", or the choices
+  /// joined by " | "; then "; " and range_note if there is one.
+  std::string rangeText() const;
+};
+
+/// Every key in table order, its default from defaultTrialParams().
+std::vector<ConfigKeyInfo> configKeyInfo();
+
+/// Old key names that are errors naming their replacement: (old, new).
+std::vector<std::pair<std::string, std::string>> renamedConfigKeys();
+
+enum class ConfigListFormat {
+  Text,      ///< aligned columns: key, default, unit, range, meaning
+  Json,      ///< an array of {key, default, unit, range or choices, meaning}
+  Yaml,      ///< a commented template that --config accepts and that reproduces the defaults
+  Markdown,  ///< docs/configuration.md
+};
+/// Writes the key table (duet config).
+void writeConfigKeys(std::ostream& out, ConfigListFormat format);
 
 /// The one way to set up a trial (duet trial, sweep, protocol, render): the defaults, the
 /// signals, the YAML file, the --set assignments, then the command's own `extra` (KEY, VALUE)
