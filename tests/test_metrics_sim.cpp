@@ -113,6 +113,24 @@ TEST(MetricsSim, AStifferArmFeelsMoreForceUnderADisplacementCue) {
   EXPECT_GT(*stiff.comfort_terms->force.x, *soft.comfort_terms->force.x);
 }
 
+TEST(MetricsSim, AStrongerHandWrenchPushesAndPullsTheFollowerMore) {
+  // f^d 0.5 -> 3 N: the admittance moves the cueing hand further (G_T f^d), so the follower
+  // meets more force above its hold, more positive work on its hands, and more of that force
+  // while it swings or has not decided yet (measured: x_F 0.82 -> 1.64, x_W 0.78 -> 1.29,
+  // x_T 0.24 -> 0.53; at 3 N the drift also ends the trial in a safety stop, which
+  // shortens the stepping time these are averaged over, so only the direction is asserted).
+  const TrialMetrics soft = trialMetrics("HW", {{"signal.f_d", "0.5"}});
+  const TrialMetrics hard = trialMetrics("HW", {{"signal.f_d", "3"}});
+  print("HW 0.5 N", soft);
+  print("HW 3 N", hard);
+  const ComfortTerms &a = *soft.comfort_terms, &b = *hard.comfort_terms;
+  ASSERT_TRUE(a.force.x && b.force.x && a.work.x && b.work.x && a.timing.x && b.timing.x);
+  EXPECT_GT(*b.force.x, *a.force.x);
+  EXPECT_GT(*b.work.x, *a.work.x);
+  EXPECT_GT(*b.timing.x, *a.timing.x);
+  EXPECT_LT(*hard.comfort_proxy, *soft.comfort_proxy);
+}
+
 TEST(MetricsSim, NumbingTouchLowersAHandCuesConfidenceNotACounts) {
   // With its eyes open the follower sees the robot's foot leave and where it goes, and that
   // settles its belief whatever it felt (posterior ~1 in every trial: docs/metrics.md), so touch
