@@ -3,6 +3,7 @@
 #include "duet/experiments/metrics.h"
 
 #include "duet/io.h"
+#include "json_or_null.h"
 
 namespace duet::experiments {
 
@@ -10,18 +11,18 @@ namespace duet::experiments {
 
 namespace {
 
-nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+using detail::orNull;
 
 /// Always the same keys, so tables built from many trials have the same columns.
 nlohmann::json channelJson(const CueChannel& c) {
   auto v = [&](double x) { return c.present ? nlohmann::json(x) : nlohmann::json(nullptr); };
   return {{"magnitude", v(c.magnitude)},
           {"detected_steps", c.detected_steps},
-          {"agreement", opt(c.agreement)},
-          {"lead_s", opt(c.lead_s)}};
+          {"agreement", orNull(c.agreement)},
+          {"lead_s", orNull(c.lead_s)}};
 }
 
-nlohmann::json termJson(const ComfortTerm& t) { return {{"x", opt(t.x)}, {"value", opt(t.value())}}; }
+nlohmann::json termJson(const ComfortTerm& t) { return {{"x", orNull(t.x)}, {"value", orNull(t.value())}}; }
 
 nlohmann::json comfortJson(const std::optional<ComfortTerms>& c) {
   const ComfortTerms none;
@@ -36,16 +37,16 @@ nlohmann::json comfortJson(const std::optional<ComfortTerms>& c) {
   j["force"]["stepping_rms_N"] = pair(t.stepping_rms_force_N);
   j["smoothness"] = termJson(t.smoothness);
   j["effort"] = termJson(t.effort);
-  j["effort"]["hold_Nm"] = opt(t.effort_hold_Nm);
-  j["effort"]["stepping_Nm"] = opt(t.effort_stepping_Nm);
+  j["effort"]["hold_Nm"] = orNull(t.effort_hold_Nm);
+  j["effort"]["stepping_Nm"] = orNull(t.effort_stepping_Nm);
   j["work"] = termJson(t.work);
-  j["work"]["positive_per_step_J"] = opt(t.positive_work_per_step_J);
-  j["work"]["step_length_m"] = opt(t.step_length_m);
+  j["work"]["positive_per_step_J"] = orNull(t.positive_work_per_step_J);
+  j["work"]["step_length_m"] = orNull(t.step_length_m);
   j["balance"] = termJson(t.balance);
-  j["balance"]["hand_push_dcm_m"] = opt(t.hand_push_dcm_m);
-  j["balance"]["max_dcm_error_m"] = opt(t.max_dcm_error_m);
+  j["balance"]["hand_push_dcm_m"] = orNull(t.hand_push_dcm_m);
+  j["balance"]["max_dcm_error_m"] = orNull(t.max_dcm_error_m);
   j["timing"] = termJson(t.timing);
-  j["timing"]["impulse_per_step_Ns"] = opt(t.timing_impulse_per_step_Ns);
+  j["timing"]["impulse_per_step_Ns"] = orNull(t.timing_impulse_per_step_Ns);
   j["interruption"] = termJson(t.interruption);
   return j;
 }
@@ -55,11 +56,11 @@ nlohmann::json confidenceJson(const std::optional<ConfidenceTerms>& c) {
   const ConfidenceTerms none;
   const ConfidenceTerms& t = c ? *c : none;
   return {{"steps", count(t.steps)},
-          {"mean_commit_posterior", opt(t.mean_commit_posterior)},
-          {"mean_review_posterior", opt(t.mean_review_posterior)},
-          {"mean_hesitation_s", opt(t.mean_hesitation_s)},
-          {"mean_hesitation_discount", opt(t.mean_hesitation_discount)},
-          {"mean_wait_s", opt(t.mean_wait_s)},
+          {"mean_commit_posterior", orNull(t.mean_commit_posterior)},
+          {"mean_review_posterior", orNull(t.mean_review_posterior)},
+          {"mean_hesitation_s", orNull(t.mean_hesitation_s)},
+          {"mean_hesitation_discount", orNull(t.mean_hesitation_discount)},
+          {"mean_wait_s", orNull(t.mean_wait_s)},
           {"reviewed_steps", count(t.reviewed_steps)},
           {"corrected_steps", count(t.corrected_steps)},
           {"wrong_steps", count(t.wrong_steps)},
@@ -101,29 +102,29 @@ nlohmann::json toJson(const TrialMetrics& m) {
   j["sustained_force_N"] = m.sustained_force_N;
   j["iso_margin_quasi_static_N"] = m.iso_margin_quasi_static_N;
   j["iso_margin_transient_N"] = m.iso_margin_transient_N;
-  j["work_on_human_J"] = opt(m.work_on_human_J);
+  j["work_on_human_J"] = orNull(m.work_on_human_J);
   j["robot_hand_jerk_rms_m_s3"] = m.robot_hand_jerk_rms_m_s3;
-  j["robot_hand_ldlj"] = opt(m.robot_hand_ldlj);
-  j["human_hand_jerk_rms_m_s3"] = opt(m.human_hand_jerk_rms_m_s3);
-  j["human_hand_ldlj"] = opt(m.human_hand_ldlj);
-  j["human_arm_effort_Nm"] = opt(m.human_arm_effort_Nm);
-  j["cue_lead_time_s"] = opt(m.cue_lead_time_s);
+  j["robot_hand_ldlj"] = orNull(m.robot_hand_ldlj);
+  j["human_hand_jerk_rms_m_s3"] = orNull(m.human_hand_jerk_rms_m_s3);
+  j["human_hand_ldlj"] = orNull(m.human_hand_ldlj);
+  j["human_arm_effort_Nm"] = orNull(m.human_arm_effort_Nm);
+  j["cue_lead_time_s"] = orNull(m.cue_lead_time_s);
   j["cue"]["haptic_displacement"] = channelJson(m.haptic_displacement);
   j["cue"]["haptic_force"] = channelJson(m.haptic_force);
   j["cue"]["visual_torso"] = channelJson(m.visual_torso);
   j["cue"]["visual_sway"] = channelJson(m.visual_sway);
   j["cue"]["audio"] = channelJson(m.audio);
-  j["cue_direction_agreement"] = opt(m.cue_direction_agreement);
-  j["follower_timing_error_s"] = opt(m.follower_timing_error_s);
+  j["cue_direction_agreement"] = orNull(m.cue_direction_agreement);
+  j["follower_timing_error_s"] = orNull(m.follower_timing_error_s);
   j["follower_wrong_steps"] = m.follower_wrong_steps ? nlohmann::json(*m.follower_wrong_steps) : nlohmann::json(nullptr);
-  j["min_feet_distance_m"] = opt(m.min_feet_distance_m);
+  j["min_feet_distance_m"] = orNull(m.min_feet_distance_m);
   j["min_zmp_margin_m"] = m.min_zmp_margin_m;
   j["safety_stop"] = m.safety_stop;
   j["fell"] = m.fell;
   j["human_fell"] = m.human_fell;
   j["robot_steps"] = m.robot_steps;
-  j["comfort_proxy"] = opt(m.comfort_proxy);
-  j["confidence_proxy"] = opt(m.confidence_proxy);
+  j["comfort_proxy"] = orNull(m.comfort_proxy);
+  j["confidence_proxy"] = orNull(m.confidence_proxy);
   j["comfort_terms"] = comfortJson(m.comfort_terms);
   j["confidence_terms"] = confidenceJson(m.confidence_terms);
   return j;

@@ -9,6 +9,7 @@
 #include "duet/experiments/trial.h"
 #include "duet/input_error.h"
 #include "duet/io.h"
+#include "json_or_null.h"
 
 namespace duet::experiments {
 
@@ -25,7 +26,7 @@ json handJson(const HandFigures& h) {
           {"peak_force_rate_N_per_s", h.peak_force_rate_N_per_s}};
 }
 
-json orNull(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+using detail::orNull;
 
 /// The follower's keys (null without a follower, so that every summary has them).
 void addFollowerSummary(json& j, const FollowerFigures& f) {
