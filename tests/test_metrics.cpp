@@ -123,7 +123,10 @@ struct HandBuilt {
   std::function<double(double)> effort = [](double) { return 2.0; };      ///< arm_effort_Nm
   std::function<double(double)> dcm_error = [](double) { return 0.0; };   ///< |dcm - dcm_ref|, m
   std::function<double(double)> robot_hand_y = [](double) { return 0.0; };
-  double review = 0.9, commit = 0.8, hesitation = 0.1;
+  std::function<double(double)> com_x = [](double) { return 0.0; };      ///< follower COM's x, m
+  /// Posteriors of the step taken: at the decision (Commit's decided_posterior; NaN: only the
+  /// Decision's own 0.5), at the commit, and reviewed.
+  double decided = 0.6, review = 0.9, commit = 0.8, hesitation = 0.1;
   double wait = 0;  ///< first percept -> the percept that let it start (go_t), s
   bool reviews = true, missed_last = false;
 
@@ -143,6 +146,7 @@ struct HandBuilt {
         f.hand_G[h] = SimTK::Vec3(hand_x(t), h ? -0.2 : 0.2, 1.0);
       }
       f.arm_effort_Nm = effort(t);
+      f.com = SimTK::Vec2(com_x(t), 0);
       f.pelvis_z = kPelvisZ;
       f.dcm = SimTK::Vec2(dcm_error(t), 0);
       f.dcm_ref = SimTK::Vec2(0, 0);
@@ -176,7 +180,7 @@ struct HandBuilt {
       d.box_step = k + 1, d.confidence = 0.5, d.first_percept_t = td - hesitation - wait;
       d.go_t = td - hesitation;
       TrialEvent c = event(td + 0.05, Actor::Human, EventKind::Commit, 0, 1 - foot);
-      c.box_step = k + 1, c.confidence = commit;
+      c.box_step = k + 1, c.confidence = commit, c.decided_posterior = decided;
       r.events.push_back(d);
       r.events.push_back(c);
       r.events.push_back(event(td + 0.1, Actor::Human, EventKind::Liftoff, 0, 1 - foot));
@@ -305,14 +309,59 @@ TEST(Metrics, TimingTermIsTheExcessImpulseInSwingOrBeforeDeciding) {
   EXPECT_NEAR(*b.metrics().comfort_terms->timing_impulse_per_step_Ns, 10 * 0.01 * 2 * 5.0 / 3, 1e-9);
 }
 
-TEST(Metrics, SmoothnessTermIsTheDimensionlessJerkRatio) {
+// The smoothness reference: without the filter's effect (a fine rate, a cutoff far above the
+// movement's content) it is the closed form 720 A^2 / T^5 (Flash & Hogan 1985); at duet's
+// 100 Hz and 10 Hz it is less (the movement's jerk steps at its ends are smoothed).
+TEST(Metrics, MinimumJerkReferenceMeetsItsClosedForm) {
+  const double A = 0.1, T = 0.6, closed = 720 * A * A / std::pow(T, 5);
+  // 1 %: the jerk steps at the ends are spread over the 200-Hz filter's few samples.
+  EXPECT_NEAR(calcMinimumJerkSquaredJerk(A, T, 2000, 200), closed, 0.01 * closed);
+  EXPECT_LT(calcMinimumJerkSquaredJerk(A, T, 100, 10), closed);
+  EXPECT_NEAR(calcMinimumJerkSquaredJerk(2 * A, T, 100, 10), 4 * calcMinimumJerkSquaredJerk(A, T, 100, 10), 1e-9);
+}
+
+// The smoothness term's ratio: the hands' squared jerk over that of a minimum-jerk movement of
+// the follower's own COM in each step (720 A^2 / T^5). Hands carried along the COM's own
+// minimum-jerk path give 1 (term 0); a 7-Hz tremor of amplitude a adds its closed form
+// a^2 w^6 T / 2 per window, whatever the hands' speed.
+TEST(Metrics, SmoothnessTermIsTheHandsJerkOverTheFollowersOwnMovement) {
   HandBuilt b;
-  b.hand_x = [](double t) { return 0.01 * std::sin(2 * M_PI * 1.3 * t) + 0.002 * std::sin(2 * M_PI * 7 * t); };
-  const TrialMetrics m = b.metrics();
-  ASSERT_TRUE(m.human_hand_ldlj);
-  const double x = std::max(0.0, std::exp(minimumJerkLdlj() - *m.human_hand_ldlj) - 1);
-  EXPECT_NEAR(*m.comfort_terms->smoothness.x, x, 1e-12);
-  EXPECT_GT(x, 0.0);  // a tremor is far from a minimum-jerk movement
+  // The COM moves 0.1 m on a minimum-jerk path in each follower swing window [td + 0.1,
+  // td + 0.1 + kSwing] (HandBuilt's follower lifts off 0.3 s after the robot).
+  const double A = 0.1;
+  auto mj = [&](double t) {
+    double x = 0;
+    for (double lift : kLift) {
+      const double s = std::clamp((t - (lift + 0.3)) / kSwing, 0.0, 1.0);
+      x += A * s * s * s * (10 - 15 * s + 6 * s * s);
+    }
+    return x;
+  };
+  b.com_x = mj;
+  b.hand_x = mj;
+  TrialMetrics m = b.metrics();
+  ASSERT_TRUE(m.human_hand_jerk_ratio);
+  // The same path through the same filter and differences as the reference: 1 but for the
+  // windows' edges, which fall 5 ms off the 10-ms sample grid (0.3 %).
+  EXPECT_NEAR(*m.human_hand_jerk_ratio, 1.0, 0.01);
+  EXPECT_NEAR(*m.comfort_terms->smoothness.x, std::max(0.0, *m.human_hand_jerk_ratio - 1), 1e-12);
+  const double a = 0.002, w = 2 * M_PI * 7;
+  b.hand_x = [&](double t) { return mj(t) + a * std::sin(w * t); };
+  m = b.metrics();
+  // The zero-lag 2nd-order Butterworth at 10 Hz passes 7 Hz at 1 / (1 + 0.7^4) in amplitude,
+  // and three central differences at 100 Hz at (sin(w dt) / (w dt))^3.
+  const double wdt = w * 0.01;
+  const double gain = 1 / (1 + std::pow(7.0 / 10.0, 4)) * std::pow(std::sin(wdt) / wdt, 3);
+  const double reference = calcMinimumJerkSquaredJerk(A, kSwing, 100, 10);
+  const double expected = 1 + gain * gain * (a * a * std::pow(w, 6) * kSwing / 2) / reference;
+  // 10 %: a window holds 4.2 tremor periods, so its cos^2 mean is 1/2 only to ~4 %, and the
+  // filter's edges (the trial's start and end) are outside the windows.
+  EXPECT_NEAR(*m.human_hand_jerk_ratio, expected, 0.1 * expected);
+  // Half the hands' speed with the same tremor: the term does not change (LDLJ's would).
+  b.com_x = [&](double t) { return mj(t); };
+  const double with_speed = *m.human_hand_jerk_ratio;
+  b.hand_x = [&](double t) { return 0.5 * mj(t) + a * std::sin(w * t); };
+  EXPECT_NEAR(*b.metrics().human_hand_jerk_ratio, with_speed, 0.05 * with_speed);
 }
 
 TEST(Metrics, ComfortIsTheMeanOfTheTermsAndZeroAfterAFall) {
@@ -336,38 +385,44 @@ TEST(Metrics, ComfortIsTheMeanOfTheTermsAndZeroAfterAFall) {
   EXPECT_NEAR(*computeMetrics(b.r, b.p, b.frames).comfort_proxy, (sum - 1) / n, 1e-12);
 }
 
-TEST(Metrics, ConfidenceIsTheReviewedPosteriorDiscountedByHesitation) {
+TEST(Metrics, ConfidenceIsTheDecidedPosteriorDiscountedByHesitation) {
   const double rt = calcChoiceReactionTime(6);
-  HandBuilt b;  // review 0.9, commit 0.8, hesitation 0.1 s on every step
+  HandBuilt b;  // decided 0.6, commit 0.8, review 0.9, hesitation 0.1 s on every step
   TrialMetrics m = b.metrics();
   ASSERT_TRUE(m.confidence_proxy);
-  EXPECT_NEAR(*m.confidence_proxy, 0.9 * std::exp(-0.1 / rt), 1e-12);
+  EXPECT_NEAR(*m.confidence_proxy, 0.6 * std::exp(-0.1 / rt), 1e-12);
   const ConfidenceTerms& c = *m.confidence_terms;
   EXPECT_EQ(c.steps, 3);
   EXPECT_EQ(c.reviewed_steps, 3);
+  EXPECT_NEAR(*c.mean_decided_posterior, 0.6, 1e-12);
   EXPECT_NEAR(*c.mean_review_posterior, 0.9, 1e-12);
   EXPECT_NEAR(*c.mean_commit_posterior, 0.8, 1e-12);
   EXPECT_NEAR(*c.mean_hesitation_s, 0.1, 1e-9);
   EXPECT_EQ(c.corrected_steps, 0);
-  // Without reviews the commit posterior stands in.
+  // What it learnt after deciding does not count: neither the review nor the commit.
   b.reviews = false;
-  EXPECT_NEAR(*b.metrics().confidence_proxy, 0.8 * std::exp(-0.1 / rt), 1e-12);
+  b.commit = 0.99;
+  EXPECT_NEAR(*b.metrics().confidence_proxy, 0.6 * std::exp(-0.1 / rt), 1e-12);
+  // A record without decided_posterior: the Decision's own posterior (0.5) stands in.
+  b.decided = std::nan("");
+  EXPECT_NEAR(*b.metrics().confidence_proxy, 0.5 * std::exp(-0.1 / rt), 1e-12);
+  b.decided = 0.6;
   // A missed step counts 0: the follower did not know what step to take in time.
   b.reviews = true;
   b.missed_last = true;
   m = b.metrics();
-  EXPECT_NEAR(*m.confidence_proxy, 2 * 0.9 * std::exp(-0.1 / rt) / 3, 1e-12);
+  EXPECT_NEAR(*m.confidence_proxy, 2 * 0.6 * std::exp(-0.1 / rt) / 3, 1e-12);
   EXPECT_EQ(m.confidence_terms->missed_steps, 1);
   // Longer deliberation, less certainty (Kiani, Corthell & Shadlen 2014).
   b.missed_last = false;
   b.hesitation = 0.5;
-  EXPECT_NEAR(*b.metrics().confidence_proxy, 0.9 * std::exp(-0.5 / rt), 1e-12);
+  EXPECT_NEAR(*b.metrics().confidence_proxy, 0.6 * std::exp(-0.5 / rt), 1e-12);
   // Waiting for the leader's timing before the percept that lets it start is no doubt about
   // the step: it is reported, not discounted.
   b.hesitation = 0.1;
   b.wait = 0.3;
   m = b.metrics();
-  EXPECT_NEAR(*m.confidence_proxy, 0.9 * std::exp(-0.1 / rt), 1e-12);
+  EXPECT_NEAR(*m.confidence_proxy, 0.6 * std::exp(-0.1 / rt), 1e-12);
   EXPECT_NEAR(*m.confidence_terms->mean_wait_s, 0.4, 1e-9);
   EXPECT_NEAR(*m.confidence_terms->mean_hesitation_s, 0.1, 1e-9);
 }

@@ -79,20 +79,24 @@ TEST(Questionnaire, BestAndWorstNameEveryTrialWithinTheParticipantsNoise) {
   EXPECT_FALSE(p.abstained);
   EXPECT_EQ(p.best, (std::vector<double>{0, 0.5, 0.5, 0}));
   EXPECT_EQ(p.worst, (std::vector<double>{0, 0, 0, 1}));
-  // Nothing stands out (spread 0.05 <= 2 delta): no pick, and a block's weights sum to 0.
+  // Nothing stands out (spread 0.05 <= delta): no pick, and a block's weights sum to 0.
   const Picks none = pickBestWorst({0.5, 0.55, 0.52}, 0.1);
   EXPECT_TRUE(none.abstained);
   EXPECT_EQ(none.best, (std::vector<double>{0, 0, 0}));
   EXPECT_EQ(none.worst, (std::vector<double>{0, 0, 0}));
-  // A spread between delta and 2 delta would put a middle trial within delta of both ends: the
-  // participant abstains instead of naming a trial best and worst at once.
+  // Just within delta: abstained.
+  const Picks close = pickBestWorst({0, 0.06, 0.12}, 0.125);
+  EXPECT_TRUE(close.abstained);
+  // A spread between delta and 2 delta: the ends are named, each alone, and the middle trial,
+  // within delta of both ends, in neither list (never best and worst at once).
   const Picks both = pickBestWorst({0, 0.07, 0.14}, 0.125);
-  EXPECT_TRUE(both.abstained);
-  EXPECT_EQ(both.best, (std::vector<double>{0, 0, 0}));
-  // Just beyond 2 delta the ends are named, each alone; the middle stands out from neither.
-  const Picks ends = pickBestWorst({0, 0.13, 0.26}, 0.125);
-  EXPECT_EQ(ends.best, (std::vector<double>{0, 0, 1}));
-  EXPECT_EQ(ends.worst, (std::vector<double>{1, 0, 0}));
+  EXPECT_FALSE(both.abstained);
+  EXPECT_EQ(both.best, (std::vector<double>{0, 0, 1}));
+  EXPECT_EQ(both.worst, (std::vector<double>{1, 0, 0}));
+  // Beyond 2 delta the same; a trial within delta of the best only joins the best.
+  const Picks ends = pickBestWorst({0, 0.13, 0.26, 0.2}, 0.125);
+  EXPECT_EQ(ends.best, (std::vector<double>{0, 0, 0.5, 0.5}));
+  EXPECT_EQ(ends.worst, (std::vector<double>{1, 0, 0, 0}));
 }
 
 TEST(Questionnaire, ALaterTrialReplacesThePickSoFar) {

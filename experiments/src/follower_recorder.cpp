@@ -76,6 +76,7 @@ void FollowerRecorder::record(const human::FollowerEvent& fe) {
     e.channel = fe.channel;
     e.first_percept_t = fe.first_percept_t;
     e.go_t = fe.go_t;
+    e.decided_posterior = fe.decided_posterior;
     if (e.kind == EventKind::Commit && !steps_.empty()) {
       steps_.back().pattern_step = fe.step;
       steps_.back().confidence = fe.confidence;

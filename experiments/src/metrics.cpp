@@ -160,6 +160,25 @@ struct Window {
 
 using Path = std::vector<std::array<double, 3>>;
 
+/// A path low-passed (kSmoothingCutoffHz, zero lag) and its jerk, per axis.
+struct SmoothedPath {
+  Path p;
+  std::array<std::vector<double>, 3> jerk;
+};
+
+SmoothedPath smoothPath(const Path& path, double rate) {
+  SmoothedPath s;
+  s.p.resize(path.size());
+  for (std::size_t c = 0; c < 3; ++c) {
+    std::vector<double> x(path.size());
+    for (std::size_t i = 0; i < path.size(); ++i) x[i] = path[i][c];
+    x = lowPassZeroPhase(x, rate, detail::kSmoothingCutoffHz);
+    for (std::size_t i = 0; i < path.size(); ++i) s.p[i][c] = x[i];
+    s.jerk[c] = derivative(x, 1 / rate, 3);
+  }
+  return s;
+}
+
 /// Jerk RMS over [t0, t1] and the mean LDLJ over the windows of 3-D paths (one per hand).
 void calcSmoothness(const std::vector<double>& t, const std::array<Path, 2>& paths, double rate,
                     const std::vector<Window>& windows, double& jerk_rms, std::optional<double>& ldlj) {
@@ -169,15 +188,9 @@ void calcSmoothness(const std::vector<double>& t, const std::array<Path, 2>& pat
   int ldlj_n = 0;
   const double t0 = windows.empty() ? 0 : windows.front().from, t1 = windows.empty() ? 0 : windows.back().to;
   for (const auto& path : paths) {
-    std::array<std::vector<double>, 3> jerk;
-    Path smooth(path.size());
-    for (std::size_t c = 0; c < 3; ++c) {
-      std::vector<double> x(path.size());
-      for (std::size_t i = 0; i < path.size(); ++i) x[i] = path[i][c];
-      x = lowPassZeroPhase(x, rate, detail::kSmoothingCutoffHz);
-      for (std::size_t i = 0; i < path.size(); ++i) smooth[i][c] = x[i];
-      jerk[c] = derivative(x, dt, 3);
-    }
+    const SmoothedPath sp = smoothPath(path, rate);
+    const Path& smooth = sp.p;
+    const auto& jerk = sp.jerk;
     for (std::size_t i = 0; i < t.size(); ++i)
       if (t[i] >= t0 && t[i] <= t1) sum_sq += square(jerk[0][i]) + square(jerk[1][i]) + square(jerk[2][i]), ++count;
     for (const auto& w : windows) {
@@ -189,6 +202,34 @@ void calcSmoothness(const std::vector<double>& t, const std::array<Path, 2>& pat
   }
   jerk_rms = count ? std::sqrt(sum_sq / double(count)) : 0;
   if (ldlj_n) ldlj = ldlj_sum / ldlj_n;
+}
+
+/// Mean over hands and windows of the hand's squared-jerk integral over that of a minimum-jerk
+/// movement of the follower's own COM across the window (calcMinimumJerkSquaredJerk: A its
+/// horizontal travel, T the window; Flash & Hogan 1985): the jerk imposed on the hands in units
+/// of the follower's own smooth movement, so slower hands do not read jerkier (docs/metrics.md).
+/// Windows where the COM travels under 1 cm are skipped (no own movement to compare with).
+std::optional<double> calcHandJerkRatio(const std::vector<double>& t, const std::array<Path, 2>& hands,
+                                        const std::vector<SimTK::Vec2>& com, double rate,
+                                        const std::vector<Window>& windows) {
+  const double dt = 1 / rate;
+  double sum = 0;
+  int n = 0;
+  for (const auto& hand : hands) {
+    const SmoothedPath sp = smoothPath(hand, rate);
+    for (const auto& w : windows) {
+      const std::size_t a = indexAt(t, w.from), b = indexAt(t, w.to);
+      const double T = dt * double(b - a), A = (com[b] - com[a]).norm();
+      if (b <= a + 8 || A < 0.01) continue;
+      double integral = 0;  // trapezoid rule
+      for (std::size_t i = a; i <= b; ++i)
+        integral += (i == a || i == b ? 0.5 : 1.0) * dt *
+                    (square(sp.jerk[0][i]) + square(sp.jerk[1][i]) + square(sp.jerk[2][i]));
+      sum += integral / calcMinimumJerkSquaredJerk(A, T, rate, detail::kSmoothingCutoffHz), ++n;
+    }
+  }
+  if (!n) return std::nullopt;
+  return sum / n;
 }
 
 std::vector<Window> landedSteps(const std::vector<RobotStep>& steps) {
@@ -300,8 +341,10 @@ void addFollower(const MetricsInput& in, TrialMetrics& m) {
   if (windows.empty()) windows = landedSteps(in.robot_steps);
   std::array<Path, 2> paths;
   std::vector<double> effort, feet;
+  std::vector<SimTK::Vec2> com;
   for (std::size_t i = 0; i < in.r.samples.size(); ++i) {
     const FollowerSample& f = in.r.samples[i].follower.value();
+    com.push_back(f.com);
     for (std::size_t h = 0; h < 2; ++h) paths[h].push_back({f.hand_G[h][0], f.hand_G[h][1], f.hand_G[h][2]});
     if (in.t[i] >= in.hold_end && in.t[i] <= in.stepping_end) effort.push_back(f.arm_effort_Nm);
     feet.push_back(f.feet_distance_m);
@@ -309,6 +352,7 @@ void addFollower(const MetricsInput& in, TrialMetrics& m) {
   double jerk = 0;
   calcSmoothness(in.t, paths, in.rate, windows, jerk, m.human_hand_ldlj);
   m.human_hand_jerk_rms_m_s3 = jerk;
+  m.human_hand_jerk_ratio = calcHandJerkRatio(in.t, paths, com, in.rate, windows);
   m.human_arm_effort_Nm = detail::rms(effort);
   m.work_on_human_J = calcWorkOnHuman(in);
   addFollowerTiming(in, human, m);
@@ -338,7 +382,7 @@ TrialMetrics computeMetrics(const TrialResult& r, const TrialParams& p, const Ro
   m.robot_steps = r.robot_steps;
   if (human) {
     addFollower(in, m);
-    m.comfort_terms = detail::calcComfortTerms(in, m.human_hand_ldlj, m.safety_stop);
+    m.comfort_terms = detail::calcComfortTerms(in, m.human_hand_jerk_ratio, m.safety_stop);
     m.comfort_proxy = detail::calcComfort(*m.comfort_terms, m.fell || m.human_fell);
     m.confidence_terms = detail::calcConfidenceTerms(in, m.confidence_proxy);
   }

@@ -192,12 +192,12 @@ void calcTimingTerm(const MetricsInput& in, ComfortTerms& c) {
 
 }  // namespace
 
-ComfortTerms calcComfortTerms(const MetricsInput& in, std::optional<double> human_hand_ldlj, bool safety_stop) {
+ComfortTerms calcComfortTerms(const MetricsInput& in, std::optional<double> hand_jerk_ratio, bool safety_stop) {
   ComfortTerms c;
   c.hold_force_N = calcFollowerHold(in);
   calcForceTerm(in, c);
-  // 1/(1 + x) = the dimensionless-jerk ratio of a minimum-jerk movement to this one.
-  if (human_hand_ldlj) c.smoothness.x = std::max(0.0, std::exp(minimumJerkLdlj() - *human_hand_ldlj) - 1);
+  // The jerk imposed on the hands beyond that of the follower's own smooth movement.
+  if (hand_jerk_ratio) c.smoothness.x = std::max(0.0, *hand_jerk_ratio - 1);
   calcEffortTerm(in, c);
   calcWorkTerm(in, c);
   calcDcmError(in, c);

@@ -1,7 +1,7 @@
 // The follower's confidence (docs/metrics.md "confidence"): how well it knew what step to take,
-// from its own decision process: per robot step, the posterior of the step it took after that
-// step's evidence was in (Review; Commit's without one), discounted by its hesitation, 0 for a
-// step it missed. Nothing here knows which signals led the trial.
+// from its own decision process: per robot step, the posterior the step it took had when it
+// decided to step, discounted by its hesitation, 0 for a step it missed. Nothing here knows
+// which signals led the trial.
 #include <algorithm>
 #include <cmath>
 
@@ -38,12 +38,14 @@ std::vector<FollowerStepRecord> findFollowerSteps(const std::vector<TrialEvent>&
       s.first_percept_t = e.first_percept_t;
       s.go_t = e.go_t;
       s.decision_box = e.box_step;
+      s.decision_posterior = e.confidence;
       steps.push_back(s);
     } else if (steps.empty()) {
       continue;
     } else if (e.kind == EventKind::Commit && std::isnan(steps.back().commit_posterior)) {
       steps.back().commit_box = e.box_step;
       steps.back().commit_posterior = e.confidence;
+      steps.back().decided_posterior = e.decided_posterior;
     } else if (e.kind == EventKind::Liftoff && std::isnan(steps.back().t_lift)) {
       steps.back().t_lift = e.t;
     } else if (e.kind == EventKind::Review) {
@@ -74,7 +76,7 @@ ConfidenceTerms calcConfidenceTerms(const MetricsInput& in, std::optional<double
   const bool lags_apply = lags.size() == in.robot_steps.size();
   c.steps = int(in.robot_steps.size());
   c.wrong_steps = in.r.follower.wrong_steps;
-  double sum = 0, commit = 0, review = 0, hesitation = 0, discount = 0, wait = 0;
+  double sum = 0, decided = 0, commit = 0, review = 0, hesitation = 0, discount = 0, wait = 0;
   int answered = 0, committed = 0, waited = 0;
   for (std::size_t k = 0; k < in.robot_steps.size(); ++k) {
     // Missed: the follower did not know what step to take in time (step_matching.cpp's lags).
@@ -91,18 +93,19 @@ ConfidenceTerms calcConfidenceTerms(const MetricsInput& in, std::optional<double
     const double tau = std::isnan(from) ? 0.0 : std::max(0.0, s.t_decision - from);
     if (!std::isnan(s.first_percept_t)) wait += std::max(0.0, s.t_decision - s.first_percept_t), ++waited;
     const double h = std::exp(-tau / rt);
-    double r = 0;
-    if (!std::isnan(s.review_posterior)) {
-      r = s.review_posterior;
-      review += r, ++c.reviewed_steps;
-    } else if (!std::isnan(s.commit_posterior)) {
-      r = s.commit_posterior;
-    }
+    // What it knew when it took the step (Kiani & Shadlen 2009: certainty read out with the
+    // choice); the step it took is the committed one, whose belief at the decision is
+    // Commit's decided_posterior (records without it: the decision's own posterior).
+    const double r = !std::isnan(s.decided_posterior) ? s.decided_posterior
+                     : !std::isnan(s.decision_posterior) ? s.decision_posterior : 0.0;
+    decided += r;
+    if (!std::isnan(s.review_posterior)) review += s.review_posterior, ++c.reviewed_steps;
     if (!std::isnan(s.commit_posterior)) commit += s.commit_posterior, ++committed;
     if (s.commit_box > 0 && s.commit_box != s.decision_box) ++c.corrected_steps;
     hesitation += tau, discount += h, ++answered;
     sum += r * h;
   }
+  if (answered) c.mean_decided_posterior = decided / answered;
   if (committed) c.mean_commit_posterior = commit / committed;
   if (c.reviewed_steps) c.mean_review_posterior = review / c.reviewed_steps;
   if (answered) c.mean_hesitation_s = hesitation / answered, c.mean_hesitation_discount = discount / answered;

@@ -51,7 +51,7 @@ double rms(const std::vector<double>& v);
 /// The legibility channels and cue_lead_time_s, cue_direction_agreement (metrics_channels.cpp).
 void addChannels(const MetricsInput& in, TrialMetrics& m);
 /// The comfort terms (metrics_comfort.cpp); needs the follower's samples.
-ComfortTerms calcComfortTerms(const MetricsInput& in, std::optional<double> human_hand_ldlj, bool safety_stop);
+ComfortTerms calcComfortTerms(const MetricsInput& in, std::optional<double> hand_jerk_ratio, bool safety_stop);
 /// Mean of the present terms' values; 0 after a fall of either partner; nullopt when no term
 /// could be measured.
 std::optional<double> calcComfort(const ComfortTerms& c, bool fell);
@@ -62,6 +62,9 @@ struct FollowerStepRecord {
   double t_lift = kNaN;
   int decision_box = 0, commit_box = 0;
   double commit_posterior = kNaN, review_posterior = kNaN;
+  /// At the decision: the chosen step's posterior; the committed step's (Commit's
+  /// decided_posterior), which differs when the follower changed its step in swing.
+  double decision_posterior = kNaN, decided_posterior = kNaN;
 };
 std::vector<FollowerStepRecord> findFollowerSteps(const std::vector<TrialEvent>& events);
 /// Per robot step the follower step that answered it (index into `steps`), or -1: the same

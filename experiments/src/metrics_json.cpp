@@ -56,6 +56,7 @@ nlohmann::json confidenceJson(const std::optional<ConfidenceTerms>& c) {
   const ConfidenceTerms none;
   const ConfidenceTerms& t = c ? *c : none;
   return {{"steps", count(t.steps)},
+          {"mean_decided_posterior", orNull(t.mean_decided_posterior)},
           {"mean_commit_posterior", orNull(t.mean_commit_posterior)},
           {"mean_review_posterior", orNull(t.mean_review_posterior)},
           {"mean_hesitation_s", orNull(t.mean_hesitation_s)},
@@ -107,6 +108,7 @@ nlohmann::json toJson(const TrialMetrics& m) {
   j["robot_hand_ldlj"] = orNull(m.robot_hand_ldlj);
   j["human_hand_jerk_rms_m_s3"] = orNull(m.human_hand_jerk_rms_m_s3);
   j["human_hand_ldlj"] = orNull(m.human_hand_ldlj);
+  j["human_hand_jerk_ratio"] = orNull(m.human_hand_jerk_ratio);
   j["human_arm_effort_Nm"] = orNull(m.human_arm_effort_Nm);
   j["cue_lead_time_s"] = orNull(m.cue_lead_time_s);
   j["cue"]["haptic_displacement"] = channelJson(m.haptic_displacement);

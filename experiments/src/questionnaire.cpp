@@ -20,22 +20,23 @@ Picks pickBestWorst(const std::vector<double>& scores, double delta) {
   p.worst.assign(scores.size(), 0.0);
   const auto [lo, hi] = std::minmax_element(scores.begin(), scores.end());
   const double min = *lo, max = *hi;
-  // A trial named best must stand out from one named worst by more than the participant's
-  // noise on each side (2 delta): below that nothing stands out and it names none. This also
-  // keeps a trial from being named best and worst at once.
-  if (max - min <= 2 * delta) {
+  // Nothing stands out when every trial is within the participant's noise (delta) of every
+  // other: it names none.
+  if (max - min <= delta) {
     p.abstained = true;
     return p;
   }
-  // Every trial within delta of the end is named, each weighing 1/n of the n named.
+  // Named best: within delta of the best and standing out from the worst by more than delta
+  // (so no trial is named best and worst at once; one within delta of both ends is named in
+  // neither list). Each of the n named weighs 1/n.
   auto name = [&](std::vector<double>& w, auto&& stands_out) {
     int n = 0;
     for (std::size_t j = 0; j < scores.size(); ++j) n += stands_out(scores[j]);
     for (std::size_t j = 0; j < scores.size(); ++j)
       if (stands_out(scores[j])) w[j] = 1.0 / n;
   };
-  name(p.best, [&](double m) { return m >= max - delta; });
-  name(p.worst, [&](double m) { return m <= min + delta; });
+  name(p.best, [&](double m) { return m >= max - delta && m > min + delta; });
+  name(p.worst, [&](double m) { return m <= min + delta && m < max - delta; });
   return p;
 }
 

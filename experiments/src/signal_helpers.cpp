@@ -81,6 +81,20 @@ std::optional<double> logDimensionlessJerk(const std::vector<std::array<double, 
   return -std::log(T * T * T / (v_peak * v_peak) * integral);
 }
 
+double calcMinimumJerkSquaredJerk(double A, double T, double rate, double cutoff) {
+  const double dt = 1 / rate;
+  const long n = std::lround(T / dt);
+  std::vector<double> x;
+  for (long i = -n; i <= 2 * n; ++i) {
+    const double s = std::clamp(double(i) / double(n), 0.0, 1.0);
+    x.push_back(A * s * s * s * (10 - 15 * s + 6 * s * s));
+  }
+  const std::vector<double> j = derivative(lowPassZeroPhase(x, rate, cutoff), dt, 3);
+  double integral = 0;  // trapezoid rule over the movement
+  for (long i = n; i <= 2 * n; ++i) integral += (i == n || i == 2 * n ? 0.5 : 1.0) * dt * j[std::size_t(i)] * j[std::size_t(i)];
+  return integral;
+}
+
 double minimumJerkLdlj() { return -std::log(720.0 / (1.875 * 1.875)); }
 
 double sustainedForce(const std::vector<double>& f, double dt, double window_s) {

@@ -69,6 +69,8 @@ std::string formatHumanDetail(const TrialEvent& e) {
     detail << " waited_s=" << std::setprecision(3) << e.t - e.first_percept_t;
   if (e.kind == EventKind::Decision && std::isfinite(e.go_t))
     detail << " hesitation_s=" << std::setprecision(3) << e.t - e.go_t;
+  if (e.kind == EventKind::Commit && std::isfinite(e.decided_posterior))
+    detail << " decided_confidence=" << std::setprecision(3) << e.decided_posterior;
   return detail.str();
 }
 

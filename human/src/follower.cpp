@@ -53,6 +53,7 @@ Follower::Follower(const HumanBody& body, FollowerParams p, std::vector<PatternS
       perception_(p.perception, std::move(pattern), seed),
       decision_(p.perception, int(pattern_.size())),
       review_(decision_),
+      decided_(decision_),
       balance_([&] {
         BalanceParams b = p.balance;
         b.com_height_m = com.z();
@@ -147,6 +148,7 @@ void Follower::decide(const FollowerInput& in, FollowerOutput& out) {
     step_foot_ = pattern_[std::size_t(h)].foot;
     balance_.startStep(step_foot_, stepTarget(h), t);
     stepping_ = true;
+    decided_ = decision_;
     out.events.push_back(
         {t, FollowerEventKind::Decision, h, step_foot_, decision_.confidence(), go_channel_, first_percept_t_, go_percept_t_});
   }
@@ -154,7 +156,9 @@ void Follower::decide(const FollowerInput& in, FollowerOutput& out) {
     const int h = decision_.bestForFoot(pattern_, step_foot_);
     if (!balance_.retarget(stepTarget(h), t)) {
       // The landing point is fixed now: this step is decided; the next one's evidence starts.
-      out.events.push_back({t, FollowerEventKind::Commit, h, step_foot_, decision_.posterior(h), go_channel_});
+      FollowerEvent commit{t, FollowerEventKind::Commit, h, step_foot_, decision_.posterior(h), go_channel_};
+      commit.decided_posterior = decided_.posterior(h);
+      out.events.push_back(commit);
       startReview(t, h, out);
       expected_ = h + 1;
       ++steps_;

@@ -31,6 +31,11 @@ std::vector<double> derivative(const std::vector<double>& x, double dt, int orde
 std::optional<double> logDimensionlessJerk(const std::vector<std::array<double, 3>>& path, double dt);
 /// LDLJ of a minimum-jerk point-to-point movement (Flash & Hogan 1985): -ln(720 / 1.875^2).
 double minimumJerkLdlj();
+/// The integral of squared jerk (m^2/s^5) over a minimum-jerk movement of amplitude A (m) and
+/// duration T (s) sampled at rate_hz, at rest for T before and after, seen through
+/// lowPassZeroPhase(cutoff_hz) and derivative(3) as a recorded path is: the reference that a
+/// hand moving exactly so meets. Without the filter it is 720 A^2 / T^5 (Flash & Hogan 1985).
+double calcMinimumJerkSquaredJerk(double A_m, double T_s, double rate_hz, double cutoff_hz);
 /// The largest force held for at least `window_s` (max over t of the min over [t, t+window]).
 double sustainedForce(const std::vector<double>& force, double dt, double window_s);
 
@@ -99,7 +104,10 @@ struct ComfortTerms {
 /// The parts of the follower's confidence (docs/metrics.md "confidence").
 struct ConfidenceTerms {
   int steps = 0;  ///< robot steps that lifted off (the mean's denominator)
-  std::optional<double> mean_commit_posterior, mean_review_posterior, mean_hesitation_s;
+  /// Means over answered steps: the taken step's posterior when the follower decided (the
+  /// confidence's r_k), when it committed (landing point fixed), and once the step's evidence
+  /// was in (Review: near 1 for every right step the follower saw whole; reported, not used).
+  std::optional<double> mean_decided_posterior, mean_commit_posterior, mean_review_posterior, mean_hesitation_s;
   std::optional<double> mean_hesitation_discount;
   /// Mean time from the first percept of a step to its decision (waiting for the leader's
   /// timing included; descriptive), s.
@@ -118,6 +126,9 @@ struct TrialMetrics {
   double robot_hand_jerk_rms_m_s3 = 0;          ///< world frame, both hands, stepping time
   std::optional<double> robot_hand_ldlj;        ///< mean over steps (swing windows)
   std::optional<double> human_hand_jerk_rms_m_s3, human_hand_ldlj;
+  /// The follower's hands' squared-jerk integral per step over a minimum-jerk movement of its
+  /// own COM across the same window (mean over hands and steps; the smoothness term's ratio).
+  std::optional<double> human_hand_jerk_ratio;
   std::optional<double> human_arm_effort_Nm;    ///< RMS over the stepping time of the torque above gravity
   std::optional<double> cue_lead_time_s;        ///< mean over steps of earliest onset -> lift-off
   /// Robot hand (stepping side, base frame), its wrist-force change over its start-hold force,

@@ -40,6 +40,8 @@ struct TrialEvent {
   double first_percept_t = std::numeric_limits<double>::quiet_NaN();
   /// Decision: when the percept that let it start arrived, s (human::FollowerEvent::go_t).
   double go_t = std::numeric_limits<double>::quiet_NaN();
+  /// Commit: the posterior the committed step had at the Decision (human::FollowerEvent).
+  double decided_posterior = std::numeric_limits<double>::quiet_NaN();
   /// Decision, Commit: the channel whose percept triggered the step.
   human::PerceptChannel channel = human::PerceptChannel::None;
   std::string text;       ///< Speech: the words spoken

@@ -106,6 +106,9 @@ struct FollowerEvent {
   /// follower waits for the leader's timing (a torso turn tells where, not when; a hand cue
   /// waits for announced speech); from it on it deliberates: hesitation = t - go_t.
   double go_t = std::numeric_limits<double>::quiet_NaN();
+  /// Commit: the posterior the committed step had when the follower decided to step (the
+  /// belief it stepped with; Decision's `confidence` when it kept its choice), NaN otherwise.
+  double decided_posterior = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct FollowerOutput {
@@ -162,6 +165,7 @@ class Follower {
   /// The belief in the step committed last (review_step_), with the evidence about that robot
   /// step that arrived after the commit; reviewed when the next step commits or at finish().
   Decision review_;
+  Decision decided_;  ///< the belief at the last Decision (the step it started with)
   int review_step_ = -1;  ///< -1: none pending
   double first_percept_t_ = std::numeric_limits<double>::quiet_NaN();  ///< this window's, s
   BalanceController balance_;
