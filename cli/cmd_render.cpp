@@ -43,6 +43,7 @@ struct RenderCliOptions {
   std::string config;
   std::vector<std::string> sets;
   std::string out;
+  bool force = false;
   int width = 1280, height = 720;
   double fps = 30;
   std::string camera = "side";
@@ -235,8 +236,7 @@ struct RenderStats {
 
 /// The video's parameters from the options. @throws InputError naming the option.
 render::VideoParams checkVideoOptions(const RenderCliOptions& o) {
-  if (o.out.empty()) throw InputError("--out: an output directory is required");
-  experiments::requireWritableOutput(o.out);
+  experiments::requireOutputFolder(o.out, o.force);
   render::VideoParams video;
   video.width = o.width;
   video.height = o.height;
@@ -324,6 +324,10 @@ double encodeVideo(render::Renderer& renderer, const render::Recording& rec, con
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+RenderStats renderInto(render::Renderer& renderer, const std::shared_ptr<const robot::RobotModel>& model,
+                       const experiments::TrialParams& p, render::VideoParams video, render::CameraView view,
+                       const RenderCliOptions& o, bool want_audio, bool quiet);
+
 /// The whole job: validate, run and record the trial, draw and encode. Progress on stderr
 /// unless `quiet`; the summary line on stdout unless `quiet`.
 RenderStats renderTrial(const RenderCliOptions& o, bool quiet) {
@@ -340,10 +344,19 @@ RenderStats renderTrial(const RenderCliOptions& o, bool quiet) {
   ro.height = o.height;
   ro.supersample = o.supersample;
   render::Renderer renderer(ro);
-  std::error_code ec;
-  fs::create_directories(o.out, ec);
-  if (ec) throw InputError("--out: cannot create '" + o.out + "': " + ec.message());
+  RenderStats stats;
+  experiments::replaceFolder(o.out, o.force, [&](const std::string& tmp) {
+    RenderCliOptions in_tmp = o;
+    in_tmp.out = tmp;
+    stats = renderInto(renderer, model, p, video, view, in_tmp, want_audio, quiet);
+  });
+  return stats;
+}
 
+/// Runs, records, draws and encodes the trial into the folder o.out (the temporary one).
+RenderStats renderInto(render::Renderer& renderer, const std::shared_ptr<const robot::RobotModel>& model,
+                       const experiments::TrialParams& p, render::VideoParams video, render::CameraView view,
+                       const RenderCliOptions& o, bool want_audio, bool quiet) {
   RecordedTrial trial;
   recordTrial(model, p, o, quiet, trial);
   const experiments::TrialResult& r = trial.result;
@@ -357,7 +370,7 @@ RenderStats renderTrial(const RenderCliOptions& o, bool quiet) {
   if (!video.audio_wav.empty()) std::remove(video.audio_wav.c_str());
   const std::size_t frames = trial.rec.frames.size();
   if (!quiet)
-    std::cout << r.signals << ": " << frames << " frames (" << fixed(video_s, 3) << " s) at " << o.width << "x"
+    info() << r.signals << ": " << frames << " frames (" << fixed(video_s, 3) << " s) at " << o.width << "x"
               << o.height << ", " << o.fps << " fps, camera " << render::toString(view) << "; trial "
               << fixed(trial.wall_s, 2) << " s, render " << fixed(render_wall, 2) << " s = "
               << fixed(double(frames) / render_wall, 1) << " frames/s (" << fixed(video_s / render_wall, 2)
@@ -380,6 +393,7 @@ void printRenderBench(std::ostream& out, double duration_s) {
   o.audio = "off";
   const fs::path dir = fs::temp_directory_path() / ("duet_render_bench_" + std::to_string(::getpid()));
   o.out = dir.string();
+  o.force = true;  // a fresh temporary folder of its own
   RenderStats st;
   try {
     st = renderTrial(o, true);
@@ -403,7 +417,9 @@ void addRenderCommand(CLI::App& app, CommandList& list) {
   addTrialKeyOptions(cmd, o->keys);
   cmd->add_option("--config", o->config, "YAML file of configuration keys");
   cmd->add_option("--set", o->sets, "KEY=VALUE (repeatable)");
-  cmd->add_option("--out", o->out, "output directory (video.mp4 and the trial's files)")->required();
+  cmd->add_option("--out", o->out, "output directory (video.mp4 and the trial's files; absent or empty, or --force)")
+      ->required();
+  cmd->add_flag("--force", o->force, "replace a non-empty --out folder (no file of the earlier run stays)");
   cmd->add_option("--width", o->width, "pixels, even, 2..7680")->capture_default_str();
   cmd->add_option("--height", o->height, "pixels, even, 2..7680")->capture_default_str();
   cmd->add_option("--fps", o->fps, "frames per second of simulated time")->capture_default_str();

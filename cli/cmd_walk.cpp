@@ -23,6 +23,7 @@ namespace {
 struct WalkOptions {
   double duration = 30.0;
   std::string out;
+  bool force = false;
   std::string stabilizer = "on";
   std::string footsteps;
   // Defaults come from the parameter structs (one place for each).
@@ -76,8 +77,7 @@ std::vector<robot::StepCommand> readFootsteps(const std::string& path) {
 }
 
 int runWalkCommand(const ModelOptions& o, const WalkOptions& w) {
-  if (w.out.empty()) throw InputError("--out: an output directory is required");
-  experiments::requireWritableOutput(w.out);
+  experiments::requireOutputFolder(w.out, w.force);
   requirePositiveDuration(w.duration);
   experiments::TrialParams p;
   p.duration_s = w.duration;
@@ -102,11 +102,15 @@ int runWalkCommand(const ModelOptions& o, const WalkOptions& w) {
   }
   p.torso_yaw_amplitude_rad = w.torso_yaw_amplitude;
   p.elbow_amplitude_rad = w.elbow_amplitude;
+  const auto model = loadModel(o);
   ProgressLine progress("walking");
-  const auto r = experiments::runTrial(loadModel(o), p, [&](double f) { progress.update(f); });
+  experiments::TrialRecord record;
+  experiments::replaceFolder(w.out, w.force, [&](const std::string& tmp) {
+    record = experiments::runTrialFolder(model, p, tmp, {}, [&](double f) { progress.update(f); });
+  });
   progress.finish();
-  experiments::writeTrialOutputs(r, p, w.out);
-  std::cout << "steps " << r.robot_steps << (r.fell ? ", FELL at " + std::to_string(*r.fall_time_s) + " s" : "")
+  const experiments::TrialResult& r = record.result;
+  info() << "steps " << r.robot_steps << (r.fell ? ", FELL at " + std::to_string(*r.fall_time_s) + " s" : "")
             << ", max landing error " << r.max_landing_error_m * 1e3 << " mm / "
             << r.max_landing_yaw_error_rad * 180 / SimTK::Pi << " deg, ZMP in support "
             << 100 * r.zmp_in_support_fraction << "%, max trunk tilt "
@@ -122,7 +126,8 @@ void addWalkCommand(CLI::App& app, CommandList& list, ModelOptions& model_option
   addModelOptions(cmd, model_options);
   auto o = std::make_shared<WalkOptions>();
   cmd->add_option("--duration", o->duration, "stepping time, s (one step per step time)")->capture_default_str();
-  cmd->add_option("--out", o->out, "output directory")->required();
+  cmd->add_option("--out", o->out, "output directory (absent or empty, or --force)")->required();
+  cmd->add_flag("--force", o->force, "replace a non-empty --out folder (no file of the earlier run stays)");
   cmd->add_option("--stabilizer", o->stabilizer, "on or off")->capture_default_str();
   cmd->add_option("--footsteps", o->footsteps,
                   "YAML list of steps {foot: left|right, dx, dy, dyaw} instead of the box step");

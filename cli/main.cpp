@@ -5,6 +5,7 @@
 
 #include <iostream>
 #include <memory>
+#include <streambuf>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 #include "duet/experiments/bench.h"
 #include "duet/experiments/config.h"
 #include "duet/experiments/metrics.h"
+#include "duet/experiments/provenance.h"
 #include "duet/experiments/standing.h"
 #include "duet/experiments/trial.h"
 #include "duet/experiments/trial_folder.h"
@@ -165,27 +167,31 @@ struct TrialOptions {
   std::string config;
   std::vector<std::string> sets;
   std::string out;
+  bool force = false;
 };
 
 int runTrialCommand(const ModelOptions& o, const TrialOptions& t) {
-  if (t.out.empty()) throw duet::InputError("--out: an output directory is required");
-  duet::experiments::requireWritableOutput(t.out);
+  duet::experiments::requireOutputFolder(t.out, t.force);
   const duet::experiments::TrialParams p =
       duet::experiments::buildTrialParams(t.signals, t.config, t.sets, duet::cli::trialKeyOverrides(*t.keys));
+  const auto model = loadModel(o);
   duet::cli::ProgressLine progress("trial");
-  const auto record =
-      duet::experiments::runTrialFolder(loadModel(o), p, t.out, {}, [&](double f) { progress.update(f); });
+  duet::experiments::TrialRecord record;
+  duet::experiments::replaceFolder(t.out, t.force, [&](const std::string& tmp) {
+    record = duet::experiments::runTrialFolder(model, p, tmp, {}, [&](double f) { progress.update(f); });
+  });
   progress.finish();
   const duet::experiments::TrialResult& r = record.result;
-  std::cout << r.signals << ": steps " << r.robot_steps
+  auto& out = duet::cli::info();
+  out << r.signals << ": steps " << r.robot_steps
             << (r.fell ? ", FELL" : "") << (r.safety_stop ? ", SAFETY STOP" : "")
             << ", peak hand force " << std::max(r.hand[0].peak_force_N, r.hand[1].peak_force_N)
             << " N, cue lead " << r.cue_lead_time_s << " s";
   if (r.follower.present)
-    std::cout << "; follower: " << r.follower.steps << " steps, " << r.follower.wrong_steps << " wrong, "
+    out << "; follower: " << r.follower.steps << " steps, " << r.follower.wrong_steps << " wrong, "
               << r.follower.missed_steps << " missed, mean lag " << r.follower.mean_lag_s << " s"
               << (r.follower.fell ? ", FELL" : "");
-  std::cout << ", " << r.real_time_factor << "x real time\n";
+  out << ", " << r.real_time_factor << "x real time\n";
   return 0;
 }
 
@@ -226,7 +232,8 @@ void addTrialCommand(CLI::App& app, duet::cli::CommandList& list, ModelOptions& 
   duet::cli::addTrialKeyOptions(cmd, o->keys);
   cmd->add_option("--config", o->config, "YAML file of configuration keys");
   cmd->add_option("--set", o->sets, "KEY=VALUE (repeatable), e.g. signal.f_d=2");
-  cmd->add_option("--out", o->out, "output directory")->required();
+  cmd->add_option("--out", o->out, "output directory (absent or empty, or --force)")->required();
+  cmd->add_flag("--force", o->force, "replace a non-empty --out folder (no file of the earlier run stays)");
   list.push_back({cmd, [&model_options, o] { return runTrialCommand(model_options, *o); }});
 }
 
@@ -274,6 +281,20 @@ std::string unknownCommand(const CLI::App& app, int argc, char** argv) {
   return first;
 }
 
+/// The commands whose standard output is their product (a listing, a model, JSON figures):
+/// --quiet keeps it. Every other command's standard output is information, which --quiet drops.
+bool printsProduct(const CLI::App& app) {
+  for (const char* name : {"config", "model", "human", "stand", "bench"})
+    if (app.got_subcommand(name)) return true;
+  return false;
+}
+
+/// A stream buffer that drops everything: std::cout's under --quiet.
+class NullBuffer : public std::streambuf {
+ protected:
+  int overflow(int c) override { return c; }
+};
+
 /// Runs the subcommand given; maps bad input to exit 2 and other failures to 1.
 int runGiven(const duet::cli::CommandList& commands) {
   try {
@@ -294,6 +315,7 @@ int runGiven(const duet::cli::CommandList& commands) {
 int main(int argc, char** argv) {
   CLI::App app{"duet: co-simulation of REEM-C leading a human partner through a box step"};
   app.require_subcommand(1);
+  app.fallthrough();  // the subcommands inherit it: --quiet after the command name too
   ModelOptions model_options;  // shared by the commands that load the robot
   duet::cli::CommandList commands;  // one entry per subcommand (command.h)
   addModelCommand(app, commands, model_options);
@@ -309,6 +331,9 @@ int main(int argc, char** argv) {
   duet::cli::addRenderCommand(app, commands);
   duet::cli::addConfigCommand(app, commands);
   app.set_version_flag("--version", versionText(), "print the version and the commit it was built from");
+  bool quiet = false;
+  app.add_flag("--quiet,-q", quiet, "no progress and no information lines (errors still on stderr); "
+                                    "before or after the command");
   if (const std::string bad = unknownCommand(app, argc, argv); !bad.empty()) {
     std::cerr << "duet: unknown command '" << bad << "' (commands: " << commandNames(app) << ")\n";
     return 2;
@@ -333,5 +358,9 @@ int main(int argc, char** argv) {
     std::cerr << "duet: " << e.what() << "\n";
     return 2;
   }
+  duet::cli::setQuiet(quiet);
+  static NullBuffer null_buffer;  // outlives main: std::cout is flushed at exit
+  if (quiet && !printsProduct(app)) std::cout.rdbuf(&null_buffer);
+  duet::experiments::setRunProvenance({DUET_VERSION, DUET_GIT_COMMIT, std::vector<std::string>(argv, argv + argc)});
   return runGiven(commands);
 }

@@ -5,11 +5,34 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <streambuf>
 
 namespace duet::cli {
 
+namespace {
+
+bool quiet_ = false;
+
+/// A stream buffer that drops everything (info() under --quiet).
+class NullBuffer : public std::streambuf {
+ protected:
+  int overflow(int c) override { return c; }
+};
+
+}  // namespace
+
+void setQuiet(bool quiet) { quiet_ = quiet; }
+
+bool isQuiet() { return quiet_; }
+
+std::ostream& info() {
+  static NullBuffer null_buffer;
+  static std::ostream null_stream(&null_buffer);
+  return quiet_ ? null_stream : std::cout;
+}
+
 ProgressLine::ProgressLine(std::string label, bool enabled)
-    : label_(std::move(label)), enabled_(enabled), tty_(isatty(STDERR_FILENO) == 1) {}
+    : label_(std::move(label)), enabled_(enabled && !quiet_), tty_(isatty(STDERR_FILENO) == 1) {}
 
 void ProgressLine::update(double fraction, const std::string& detail) {
   if (!enabled_) return;

@@ -11,6 +11,9 @@ add_library(duet_experiments
   src/timeseries.cpp
   src/trial_outputs.cpp
   src/trial_folder.cpp
+  src/columns.cpp
+  src/steps.cpp
+  src/provenance.cpp
   src/config.cpp
   src/config_keys.cpp
   src/config_listing.cpp
@@ -29,6 +32,11 @@ add_library(duet::experiments ALIAS duet_experiments)
 target_include_directories(duet_experiments PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(duet_experiments PUBLIC duet_coupling PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
+# SHA-256 of the model file in summary.json's provenance (OpenSSL's EVP digest, Debian's libssl-dev).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+target_link_libraries(duet_experiments PUBLIC duet_coupling PRIVATE nlohmann_json::nlohmann_json yaml-cpp
+                      OpenSSL::Crypto)
+# summary.json's duet_version when the CLI has not set it (tests that run trials in-process).
+set_property(SOURCE src/provenance.cpp APPEND PROPERTY COMPILE_DEFINITIONS DUET_PROJECT_VERSION="${PROJECT_VERSION}")
 duet_warnings(duet_experiments)
 set_target_properties(duet_experiments PROPERTIES EXPORT_NAME experiments)

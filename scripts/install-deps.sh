@@ -12,6 +12,7 @@ packages=(
   libcli11-dev          # command-line parsing
   libyaml-cpp-dev       # configuration files
   nlohmann-json3-dev    # JSON output
+  libssl-dev            # SHA-256 of the model file in summary.json (OpenSSL EVP)
   libgtest-dev          # unit tests
   libbenchmark-dev      # micro-benchmarks
   libmujoco-dev         # independent engine, tests only

@@ -67,6 +67,7 @@ duet_test(test_human_body LABEL cli CLI)
 duet_test(test_sweep LABEL cli CLI)
 duet_test(test_protocol LABEL cli CLI)
 duet_test(test_plot LABEL cli CLI)
+duet_test(test_cli_outputs LABEL cli CLI LIBS nlohmann_json::nlohmann_json)
 duet_test(test_render_cli LABEL cli CLI LIBS PkgConfig::DUET_TEST_LIBPNG nlohmann_json::nlohmann_json)
 
 # A downstream project finds the installed package and links against it.

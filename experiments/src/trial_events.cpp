@@ -1,10 +1,9 @@
 #include "duet/experiments/trial_events.h"
 
 #include <cmath>
-#include <iomanip>
-#include <sstream>
 #include <stdexcept>
 
+#include "duet/experiments/columns.h"
 #include "duet/io.h"
 
 namespace duet::experiments {
@@ -41,48 +40,76 @@ namespace {
 
 const char* sideName(int side) { return side == 0 ? "left" : "right"; }
 
-std::string formatRobotDetail(const TrialEvent& e, const std::string& signals) {
-  switch (e.kind) {
-    case EventKind::Liftoff:
-    case EventKind::Landing:
-      return "foot=" + std::string(sideName(e.foot)) + (e.step > 0 ? " step=" + std::to_string(e.step) : "");
-    case EventKind::Cue:
-      return "step=" + std::to_string(e.step) + " box_step=" + std::to_string(e.box_step) +
-             " hand=" + sideName(e.hand) + " signals=" + signals;
-    case EventKind::Speech: return e.text;
-    case EventKind::SafetyStop:
-      return std::string(sideName(e.hand)) + " hand " + std::to_string(e.hand_error_m) + " m from its target";
-    case EventKind::Fall: return "trunk tilt or base height beyond limits";
-    default: return "";
-  }
-}
+std::string number(double v) { return std::isfinite(v) ? formatSignificant(v, kCsvDigits) : ""; }
+std::string count(int v) { return v > 0 ? std::to_string(v) : ""; }
+std::string side(int v) { return v >= 0 ? sideName(v) : ""; }
+bool isChoice(EventKind k) { return k == EventKind::Decision || k == EventKind::Commit; }
+bool hasConfidence(EventKind k) { return isChoice(k) || k == EventKind::Review; }
 
-std::string formatHumanDetail(const TrialEvent& e) {
-  if (e.kind == EventKind::Fall) return "trunk tilt or pelvis height beyond limits";
-  std::ostringstream detail;
-  detail << "foot=" << sideName(e.foot);
-  if (e.kind == EventKind::Landing && e.box_step > 0) detail << " box_step=" << e.box_step;
-  if (e.kind == EventKind::Decision || e.kind == EventKind::Commit || e.kind == EventKind::Review)
-    detail << " box_step=" << e.box_step << " confidence=" << std::setprecision(3) << e.confidence;
-  if (e.kind == EventKind::Decision || e.kind == EventKind::Commit) detail << " channel=" << human::toString(e.channel);
-  if (e.kind == EventKind::Decision && std::isfinite(e.first_percept_t))
-    detail << " waited_s=" << std::setprecision(3) << e.t - e.first_percept_t;
-  if (e.kind == EventKind::Decision && std::isfinite(e.go_t))
-    detail << " hesitation_s=" << std::setprecision(3) << e.t - e.go_t;
-  return detail.str();
-}
+/// One column of events.csv: what it is (columns.json) and its text for an event ("" where it
+/// does not apply to the event's kind).
+struct EventColumn {
+  ColumnInfo info;
+  std::string (*text)(const TrialEvent&);
+};
+
+// events.csv's columns in file order: the one place that names and describes them.
+const EventColumn kEventColumns[] = {
+    {{"t", "s", "-", "simulated time of the event"}, [](const TrialEvent& e) { return number(e.t); }},
+    {{"actor", "-", "-", "robot or human (the follower)"},
+     [](const TrialEvent& e) { return std::string(toString(e.actor)); }},
+    {{"kind", "-", "-",
+      "cue, speech, liftoff, landing, safety_stop, fall, decision, commit or review"},
+     [](const TrialEvent& e) { return std::string(toString(e.kind)); }},
+    {{"step", "1", "-", "the robot's plan step, from 1 (robot cue, lift-off, landing)"},
+     [](const TrialEvent& e) { return count(e.step); }},
+    {{"box_step", "1", "-",
+      "step 1..6 of the box step: the cue's; the follower's chosen step (decision, commit, review, landing)"},
+     [](const TrialEvent& e) { return count(e.box_step); }},
+    {{"foot", "-", "-", "left or right: the foot that lifts off or lands; the follower's stepping foot"},
+     [](const TrialEvent& e) { return side(e.foot); }},
+    {{"hand", "-", "-", "left or right: the cueing hand (cue), the hand that strayed (safety_stop)"},
+     [](const TrialEvent& e) { return side(e.hand); }},
+    {{"confidence", "1", "-",
+      "the follower's posterior of the chosen step (decision, commit), of the step taken afterwards (review)"},
+     [](const TrialEvent& e) { return hasConfidence(e.kind) ? number(e.confidence) : ""; }},
+    {{"channel", "-", "-", "the percept channel that triggered the follower's step (decision, commit)"},
+     [](const TrialEvent& e) { return isChoice(e.kind) ? std::string(human::toString(e.channel)) : ""; }},
+    {{"first_percept_t", "s", "-", "decision: when the step's first percept reached the follower"},
+     [](const TrialEvent& e) { return e.kind == EventKind::Decision ? number(e.first_percept_t) : ""; }},
+    {{"go_t", "s", "-", "decision: when the percept that let the follower start arrived"},
+     [](const TrialEvent& e) { return e.kind == EventKind::Decision ? number(e.go_t) : ""; }},
+    {{"waited_s", "s", "-", "decision: t - first_percept_t"},
+     [](const TrialEvent& e) { return e.kind == EventKind::Decision ? number(e.t - e.first_percept_t) : ""; }},
+    {{"hesitation_s", "s", "-", "decision: t - go_t"},
+     [](const TrialEvent& e) { return e.kind == EventKind::Decision ? number(e.t - e.go_t) : ""; }},
+    {{"hand_error_m", "m", "-", "safety_stop: the hand's position error that stopped the robot"},
+     [](const TrialEvent& e) { return e.kind == EventKind::SafetyStop ? number(e.hand_error_m) : ""; }},
+    {{"text", "-", "-", "speech: the words spoken (quoted when they hold a comma)"},
+     [](const TrialEvent& e) { return e.kind == EventKind::Speech ? csvField(e.text) : ""; }},
+};
 
 }  // namespace
 
-std::string formatEventDetail(const TrialEvent& e, const std::string& signals) {
-  return e.actor == Actor::Robot ? formatRobotDetail(e, signals) : formatHumanDetail(e);
+std::vector<ColumnInfo> eventColumnInfo() {
+  std::vector<ColumnInfo> out;
+  for (const auto& c : kEventColumns) out.push_back(c.info);
+  return out;
 }
 
-std::string formatEventsCsv(const std::vector<TrialEvent>& events, const std::string& signals) {
-  std::string out = "t,actor,kind,detail\n";
-  for (const auto& e : events)
-    out += formatSignificant(e.t, kCsvDigits) + "," + toString(e.actor) + "," + toString(e.kind) + "," +
-           csvField(formatEventDetail(e, signals)) + "\n";
+std::string formatEventsCsv(const std::vector<TrialEvent>& events) {
+  std::string out;
+  for (const auto& c : kEventColumns) out += (out.empty() ? "" : ",") + c.info.name;
+  out += "\n";
+  for (const auto& e : events) {
+    bool first = true;
+    for (const auto& c : kEventColumns) {
+      if (!first) out += ',';
+      out += c.text(e);
+      first = false;
+    }
+    out += "\n";
+  }
   return out;
 }
 

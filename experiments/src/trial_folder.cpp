@@ -1,26 +1,90 @@
 #include "duet/experiments/trial_folder.h"
 
+#include <fcntl.h>
+#include <stdio.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 
+#include "duet/input_error.h"
 #include "duet/io.h"
 
 namespace duet::experiments {
+
+namespace fs = std::filesystem;
 
 TrialRecord runTrialFolder(std::shared_ptr<const robot::RobotModel> model, TrialParams p, const std::string& dir,
                            const nlohmann::json& metrics_extra, const std::function<void(double)>& progress) {
   RobotFrames frames;
   recordFrames(p, frames);
   TrialRecord out;
-  out.result = runTrial(std::move(model), p, progress);
+  out.result = runTrial(model, p, progress);
   p.on_sample = nullptr;
   out.metrics = computeMetrics(out.result, p, frames);
   out.result.comfort_proxy = out.metrics.comfort_proxy;
   out.result.confidence_proxy = out.metrics.confidence_proxy;
-  writeTrialOutputs(out.result, p, dir);
-  nlohmann::json j = metrics_extra.is_object() ? metrics_extra : nlohmann::json::object();
-  j["metrics"] = toJson(out.metrics);
-  writeFileAtomically(std::filesystem::path(dir) / "metrics.json", j.dump(2) + "\n");
+  writeTrialFolder(out.result, p, model.get(), &out.metrics, metrics_extra, dir);
   return out;
+}
+
+namespace {
+
+bool isNonEmptyDirectory(const fs::path& d) {
+  std::error_code ec;
+  return fs::is_directory(d, ec) && !fs::is_empty(d, ec);
+}
+
+[[noreturn]] void failNotEmpty(const std::string& dir) {
+  failInput("--out", "'" + dir + "' is not empty (--force replaces it)");
+}
+
+}  // namespace
+
+void requireOutputFolder(const std::string& dir, bool force) {
+  if (dir.empty()) failInput("--out", "an output directory is required");
+  requireWritableOutput(dir);
+  if (!force && isNonEmptyDirectory(dir)) failNotEmpty(dir);
+}
+
+void replaceFolder(const std::string& dir, bool force, const std::function<void(const std::string&)>& fill) {
+  const fs::path target = fs::absolute(dir).lexically_normal();
+  const fs::path name = target.has_filename() ? target.filename() : target.parent_path().filename();
+  const fs::path at = target.has_filename() ? target : target.parent_path();
+  const fs::path tmp = at.parent_path() / ("." + name.string() + ".tmp." + std::to_string(getpid()));
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  fs::create_directories(tmp);
+  try {
+    fill(tmp.string());
+  } catch (...) {
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+  if (isNonEmptyDirectory(at)) {
+    if (!force) {
+      fs::remove_all(tmp, ec);
+      failNotEmpty(dir);
+    }
+    // Swap the two folders in one step, then remove the old one (now at tmp).
+    if (renameat2(AT_FDCWD, tmp.c_str(), AT_FDCWD, at.c_str(), RENAME_EXCHANGE) == 0) {
+      fs::remove_all(tmp, ec);
+      return;
+    }
+    // A file system without RENAME_EXCHANGE: move the old folder aside first.
+    const fs::path old = at.parent_path() / ("." + name.string() + ".old." + std::to_string(getpid()));
+    fs::remove_all(old, ec);
+    fs::rename(at, old);
+    fs::rename(tmp, at);
+    fs::remove_all(old, ec);
+    return;
+  }
+  fs::rename(tmp, at, ec);  // onto an absent or empty directory
+  if (ec) {
+    fs::remove_all(tmp);
+    throw std::runtime_error("cannot rename " + tmp.string() + " to " + at.string() + ": " + ec.message());
+  }
 }
 
 }  // namespace duet::experiments

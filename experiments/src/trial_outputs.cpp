@@ -1,11 +1,16 @@
-// A trial folder's files (shared/spec/interfaces.md): summary.json, timeseries.csv, events.csv.
+// A trial folder's files (docs/outputs.md): summary.json, config.yaml, timeseries.csv,
+// columns.json, events.csv, steps.csv, metrics.json.
 
 #include <nlohmann/json.hpp>
 
 #include <cstdlib>
 #include <filesystem>
 
+#include "duet/experiments/columns.h"
 #include "duet/experiments/config.h"
+#include "duet/experiments/provenance.h"
+#include "duet/experiments/steps.h"
+#include "duet/experiments/trial_folder.h"
 #include "duet/experiments/trial.h"
 #include "duet/input_error.h"
 #include "duet/io.h"
@@ -47,13 +52,22 @@ void addFollowerSummary(json& j, const FollowerFigures& f) {
     for (int h = 0; h < 2; ++h) j["human_hand"][kHandNames[h]] = handJson(f.hand[h]);
 }
 
-/// The resolved configuration: numbers as numbers, words (modes, signals) as text.
+/// Whole numbers as the key table writes them ("12", "-3"): no point, no exponent.
+bool isIntegerText(const std::string& v) {
+  const std::size_t first = !v.empty() && v[0] == '-' ? 1 : 0;
+  return v.size() > first && v.find_first_not_of("0123456789", first) == std::string::npos;
+}
+
+/// The resolved configuration: integers as integers, other numbers as numbers, words (modes,
+/// signals) as text.
 json configJson(const TrialParams& p) {
   json config = json::object();
   for (const auto& [key, value] : resolvedConfig(p)) {
     char* end = nullptr;
     const double number = std::strtod(value.c_str(), &end);
-    if (!value.empty() && end == value.c_str() + value.size())
+    if (isIntegerText(value))
+      config[key] = std::stoll(value);
+    else if (!value.empty() && end == value.c_str() + value.size())
       config[key] = number;
     else
       config[key] = value;
@@ -61,8 +75,10 @@ json configJson(const TrialParams& p) {
   return config;
 }
 
-json summaryJson(const TrialResult& r, const TrialParams& p) {
+json summaryJson(const TrialResult& r, const TrialParams& p, const robot::RobotModel* model) {
   json j;
+  j["schema_version"] = kOutputSchemaVersion;
+  j["provenance"] = provenanceJson(model);
   j["signals"] = r.signals;
   j["duration_s"] = r.duration_s;
   j["seed"] = p.seed;
@@ -105,11 +121,36 @@ void requireWritableOutput(const std::string& dir) {
   fs::remove(probe, ec);
 }
 
+std::string formatConfigYaml(const TrialParams& p) {
+  const auto config = resolvedConfig(p);
+  const std::string signals = config.at("signals");
+  std::string out =
+      "# The configuration this trial ran with: every key (duet config lists them). Reproduce it with\n"
+      "#   duet trial --signals " + signals + " --config config.yaml --out NEW_DIR\n";
+  for (const auto& [key, value] : config)
+    if (key != "signals") out += key + ": " + value + "\n";
+  return out;
+}
+
 void writeTrialOutputs(const TrialResult& r, const TrialParams& p, const std::string& dir) {
-  fs::create_directories(dir);
-  writeFileAtomically(fs::path(dir) / "summary.json", summaryJson(r, p).dump(2) + "\n");
-  writeFileAtomically(fs::path(dir) / "timeseries.csv", formatTimeseriesCsv(r.samples, r.follower.present));
-  writeFileAtomically(fs::path(dir) / "events.csv", formatEventsCsv(r.events, r.signals));
+  writeTrialFolder(r, p, nullptr, nullptr, {}, dir);
+}
+
+void writeTrialFolder(const TrialResult& r, const TrialParams& p, const robot::RobotModel* model,
+                      const TrialMetrics* metrics, const json& metrics_extra, const std::string& dir) {
+  const fs::path d(dir);
+  fs::create_directories(d);
+  writeFileAtomically(d / "summary.json", summaryJson(r, p, model).dump(2) + "\n");
+  writeFileAtomically(d / "config.yaml", formatConfigYaml(p));
+  writeFileAtomically(d / "timeseries.csv", formatTimeseriesCsv(r.samples, r.follower.present));
+  writeFileAtomically(d / "columns.json", formatColumnsJson(r.follower.present));
+  writeFileAtomically(d / "events.csv", formatEventsCsv(r.events));
+  writeFileAtomically(d / "steps.csv", formatStepsCsv(calcStepRecords(r)));
+  if (!metrics) return;
+  json j = metrics_extra.is_object() ? metrics_extra : json::object();
+  j["schema_version"] = kOutputSchemaVersion;
+  j["metrics"] = toJson(*metrics);
+  writeFileAtomically(d / "metrics.json", j.dump(2) + "\n");
 }
 
 }  // namespace duet::experiments

@@ -1,7 +1,7 @@
 #pragma once
-// What happened in a trial, as typed records (shared/spec/interfaces.md "events.csv"): who,
-// what, when, and the step, foot and hand it concerns. The `detail` text of events.csv is made
-// from a record only when the file is written (formatEventDetail); nothing parses it back.
+// What happened in a trial, as typed records (docs/outputs.md "events.csv"): who, what, when,
+// and the step, foot and hand it concerns. events.csv writes one column per field, empty where
+// the field does not apply to the kind.
 
 #include <limits>
 #include <string>
@@ -60,11 +60,8 @@ const char* toString(EventKind k);
 /// The trial's event kind of a follower's event.
 EventKind toEventKind(human::FollowerEventKind k);
 
-/// events.csv's `detail` of `e` (docs/metrics.md reads none of it: metrics use the fields).
-/// `signals` is the trial's signal set name, which a cue's detail repeats.
-std::string formatEventDetail(const TrialEvent& e, const std::string& signals);
-
-/// events.csv: `t,actor,kind,detail`, one row per event in time order.
-std::string formatEventsCsv(const std::vector<TrialEvent>& events, const std::string& signals);
+/// events.csv: one row per event in time order, one column per field (eventColumnInfo(), columns.h),
+/// empty where the field does not apply; numbers with kCsvDigits significant digits.
+std::string formatEventsCsv(const std::vector<TrialEvent>& events);
 
 }  // namespace duet::experiments
