@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 
 #include "duet/experiments/columns.h"
 #include "duet/experiments/config.h"
@@ -123,12 +124,14 @@ void requireWritableOutput(const std::string& dir) {
 
 std::string formatConfigYaml(const TrialParams& p) {
   const auto config = resolvedConfig(p);
-  const std::string signals = config.at("signals");
+  std::map<std::string, std::string> units;
+  for (const ConfigKeyInfo& k : configKeyInfo()) units[k.key] = k.unit;
   std::string out =
-      "# The configuration this trial ran with: every key (duet config lists them). Reproduce it with\n"
-      "#   duet trial --signals " + signals + " --config config.yaml --out NEW_DIR\n";
+      "# The configuration this trial ran with: every key, its unit after the value (1: dimensionless,\n"
+      "# -: a choice of words; duet config lists ranges and meanings). Reproduce the trial with\n"
+      "#   duet trial --signals " + config.at("signals") + " --config config.yaml --out NEW_DIR\n";
   for (const auto& [key, value] : config)
-    if (key != "signals") out += key + ": " + value + "\n";
+    if (key != "signals") out += key + ": " + value + "  # " + units.at(key) + "\n";
   return out;
 }
 

@@ -14,6 +14,8 @@ from typing import Dict, Iterable, List, Optional
 import numpy as np
 import pandas as pd
 
+from .units import units_of
+
 
 class AnalysisInputError(ValueError):
     """A missing or malformed input: the message is one line naming the file and the column."""
@@ -64,6 +66,16 @@ OPTIONAL_PARTICIPANT_COLUMNS: Dict[str, str] = {
     "best_block": "blocks",
     "worst_block": "blocks",
     "dance_again": "int",
+}
+
+# Units of the protocol's columns whose names state none (units.py reads the rest from the name):
+# ratings on the 1-5 scale and the 1-5 experience answers are scale points ("1").
+PROTOCOL_UNITS: Dict[str, str] = {
+    "participant": "1", "position": "1", "trial": "1", "block": "1", "signals": "-", "label": "-",
+    "dataset": "-", "subject": "-", "run": "-", "sex": "-", "age": "year", "order": "-",
+    "dance_experience": "1", "robot_experience": "1", "comfort_pre": "1", "comfort_post": "1",
+    "best_block": "-", "worst_block": "-", "dance_again": "1", "position_in_block": "1",
+    "safety_stop": "1", "fell": "1", "human_fell": "1", "abstained_best": "1", "abstained_worst": "1",
 }
 
 RATING_RANGE = (1.0, 5.0)
@@ -295,6 +307,8 @@ def load_protocol(directory: str, name: Optional[str] = None) -> Protocol:
     if "dance_again" not in p:
         absent["dance_again"] = "participants.csv has no dance_again column"
     datasets = [{"name": name, "dir": directory, "seed": seed, "participants": int(p.shape[0])}]
+    for df in (t, p):  # units attached (df.attrs["units"]), as load_trial's and load_sweep's frames
+        df.attrs["units"] = units_of(df.columns, PROTOCOL_UNITS)
     return Protocol(t.reset_index(drop=True), p.reset_index(drop=True), block_picks, ab, datasets, absent)
 
 

@@ -114,3 +114,41 @@ def proto_dir(tmp_path):
 @pytest.fixture
 def proto_dir_proposed(tmp_path):
     return write_protocol(str(tmp_path / "proto_p"), n=10, seed=5, proposed=True)
+
+
+# --- Folders written by the built duet (python/CMakeLists.txt passes DUET_CLI, the executable;
+# outside ctest, set DUET_CLI or build into ../../build). Each is made once per test session.
+
+import subprocess
+
+_DEFAULT_CLI = os.path.join(os.path.dirname(__file__), "..", "..", "build", "cli", "duet")
+
+
+def duet_cli():
+    """The built duet executable, or None."""
+    path = os.environ.get("DUET_CLI") or _DEFAULT_CLI
+    return path if os.path.isfile(path) and os.access(path, os.X_OK) else None
+
+
+def run_duet(*args):
+    cli = duet_cli()
+    if cli is None:
+        pytest.skip("no built duet (set DUET_CLI)")
+    r = subprocess.run([cli, "--quiet", *args], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return r
+
+
+@pytest.fixture(scope="session")
+def duet_outputs(tmp_path_factory):
+    """A coupled trial (HW+SC, 4 s), a robot-alone trial, a 2-point sweep and a 2-participant
+    protocol of 3-s trials (the shortest in which every follower steps), made by the built duet."""
+    root = tmp_path_factory.mktemp("duet_outputs")
+    out = {k: str(root / k) for k in ("trial", "alone", "sweep", "protocol")}
+    run_duet("trial", "--signals", "HW+SC", "--duration", "4", "--out", out["trial"])
+    run_duet("trial", "--signals", "HD", "--partner", "none", "--duration", "2", "--out", out["alone"])
+    run_duet("sweep", "--signals", "HW", "--grid", "signal.f_d=0.5:1.5:2", "--set", "trial.duration_s=1",
+             "--set", "trial.partner=none", "--jobs", "2", "--out", out["sweep"])
+    run_duet("protocol", "--participants", "2", "--set", "trial.duration_s=3", "--jobs", "2", "--no-report",
+             "--out", out["protocol"])
+    return out
