@@ -155,8 +155,9 @@ TEST(TrialFolder, StepsAgreeWithEventsAndTheSummary) {
     EXPECT_TRUE(hasEvent(events, "robot", "speech", s.at("speech_onset_t"))) << "step " << step;
     EXPECT_TRUE(hasEvent(events, "robot", "liftoff", s.at("liftoff_t"), {{"step", step}, {"foot", s.at("foot")}}))
         << "step " << step;
-    if (!s.at("landing_t").empty())
+    if (!s.at("landing_t").empty()) {
       EXPECT_TRUE(hasEvent(events, "robot", "landing", s.at("landing_t"), {{"foot", s.at("foot")}})) << "step " << step;
+    }
     // The speech follows the cue (sequential timing), and the foot lifts off after both.
     EXPECT_LT(std::stod(s.at("cue_onset_t")), std::stod(s.at("speech_onset_t")));
     EXPECT_LT(std::stod(s.at("speech_onset_t")), std::stod(s.at("liftoff_t")));
@@ -170,8 +171,9 @@ TEST(TrialFolder, StepsAgreeWithEventsAndTheSummary) {
                          {{"first_percept_t", s.at("follower_first_percept_t")}, {"go_t", s.at("follower_go_t")}}))
         << "step " << step;
     EXPECT_TRUE(hasEvent(events, "human", "liftoff", s.at("follower_liftoff_t"))) << "step " << step;
-    if (!s.at("follower_landing_t").empty())
+    if (!s.at("follower_landing_t").empty()) {
       EXPECT_TRUE(hasEvent(events, "human", "landing", s.at("follower_landing_t"))) << "step " << step;
+    }
     EXPECT_EQ(s.at("outcome"), s.at("follower_box_step") == s.at("box_step") ? "right" : "wrong") << "step " << step;
     // lag = follower lift-off - planned lift-off, to the files' 9 significant digits.
     const double lag = std::stod(s.at("lag_s"));
@@ -228,6 +230,18 @@ TEST(TrialFolder, Sha256OfTheStandardVector) {
   { std::ofstream(dir.path() / "abc") << "abc"; }
   EXPECT_EQ(duet::experiments::calcFileSha256(dir.path() / "abc"),
             "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+}
+
+TEST(TrialFolder, DocsOutputsMdDefinesEveryColumnAndKey) {
+  const std::string doc = readText(std::string(DUET_TEST_DATA) + "/../../docs/outputs.md");
+  ASSERT_FALSE(doc.empty());
+  const json columns = json::parse(readText(coupledTrial() / "t" / "columns.json"));
+  for (const auto& [file, list] : columns.at("files").items())
+    for (const json& c : list) EXPECT_NE(doc.find("`" + c.at("name").get<std::string>() + "`"), std::string::npos) << file << " " << c;
+  // summary.json's keys and provenance's, each named in a table row.
+  const json s = json::parse(readText(coupledTrial() / "t" / "summary.json"));
+  for (const auto& [key, value] : s.items()) EXPECT_NE(doc.find("`" + key), std::string::npos) << key;
+  for (const auto& [key, value] : s.at("provenance").items()) EXPECT_NE(doc.find("`" + key), std::string::npos) << key;
 }
 
 TEST(OutRule, NonEmptyFolderNeedsForceWhichLeavesNoStaleFile) {
