@@ -278,4 +278,17 @@ TEST(BadInput, GoodModelPrintsJson) {
               1e-9);
 }
 
+// ---- the --out rule (docs/outputs.md): one line naming the folder and --force ----------------
+
+TEST(BadInput, NonEmptyOutWithoutForceIsRefusedByEveryFolderCommand) {
+  duet::test::TempDir dir("bad_out");
+  std::ofstream(dir.path() / "kept.txt") << "an earlier run";
+  const std::string out = dir.path().string();
+  expectCliRejects(runCli({"trial", "--signals", "HW", "--out", out}), {"--out", out, "--force"});
+  expectCliRejects(runCli({"walk", "--out", out}), {"--out", out, "--force"});
+  expectCliRejects(runCli({"render", "--signals", "HW", "--out", out}), {"--out", out, "--force"});
+  expectCliRejects(runCli({"plot", out, "--force"}), {"--force", "--out"});
+  EXPECT_EQ(readText(dir.path() / "kept.txt"), "an earlier run");
+}
+
 }  // namespace

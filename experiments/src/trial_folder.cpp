@@ -31,6 +31,12 @@ TrialRecord runTrialFolder(std::shared_ptr<const robot::RobotModel> model, Trial
 
 namespace {
 
+/// `dir` absolute, without "." or ".." parts or a trailing separator.
+fs::path folderPath(const std::string& dir) {
+  fs::path p = fs::absolute(dir).lexically_normal();
+  return p.has_filename() ? p : p.parent_path();
+}
+
 bool isNonEmptyDirectory(const fs::path& d) {
   std::error_code ec;
   return fs::is_directory(d, ec) && !fs::is_empty(d, ec);
@@ -45,13 +51,17 @@ bool isNonEmptyDirectory(const fs::path& d) {
 void requireOutputFolder(const std::string& dir, bool force) {
   if (dir.empty()) failInput("--out", "an output directory is required");
   requireWritableOutput(dir);
+  // The new folder is made beside `dir`, so its parent must take it too.
+  const fs::path parent = folderPath(dir).parent_path();
+  std::error_code ec;
+  if (fs::exists(dir, ec) && access(parent.c_str(), W_OK) != 0)
+    failInput("--out", "'" + dir + "' cannot be replaced ('" + parent.string() + "' is not writable)");
   if (!force && isNonEmptyDirectory(dir)) failNotEmpty(dir);
 }
 
 void replaceFolder(const std::string& dir, bool force, const std::function<void(const std::string&)>& fill) {
-  const fs::path target = fs::absolute(dir).lexically_normal();
-  const fs::path name = target.has_filename() ? target.filename() : target.parent_path().filename();
-  const fs::path at = target.has_filename() ? target : target.parent_path();
+  const fs::path at = folderPath(dir);
+  const fs::path name = at.filename();
   const fs::path tmp = at.parent_path() / ("." + name.string() + ".tmp." + std::to_string(getpid()));
   std::error_code ec;
   fs::remove_all(tmp, ec);
