@@ -1,7 +1,7 @@
 add_executable(duet main.cpp cmd_walk.cpp cmd_render.cpp progress.cpp)
 target_link_libraries(duet PRIVATE duet_experiments duet_human duet_render CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp)
 duet_warnings(duet)
-target_sources(duet PRIVATE cmd_sweep.cpp cmd_protocol.cpp cmd_plot.cpp cmd_report.cpp cmd_config.cpp)  # experiments commands
+target_sources(duet PRIVATE cmd_sweep.cpp cmd_protocol.cpp cmd_status.cpp cmd_plot.cpp cmd_report.cpp cmd_config.cpp)  # experiments commands
 
 # duet --version: the project's version and the commit the build was configured from
 # (`git describe --always --dirty` at configure time; "unknown" without git or outside a

@@ -23,6 +23,7 @@ void addProtocolCommand(CLI::App& app, CommandList& commands);  // cmd_protocol.
 void addPlotCommand(CLI::App& app, CommandList& commands);      // cmd_plot.cpp
 void addReportCommand(CLI::App& app, CommandList& commands);    // cmd_report.cpp
 void addConfigCommand(CLI::App& app, CommandList& commands);    // cmd_config.cpp
+void addStatusCommand(CLI::App& app, CommandList& commands);    // cmd_status.cpp
 
 /// Runs the study's analyses on a protocol folder (cmd_report.cpp): writes DIR/report.md and
 /// prints its path. @throws duet::InputError (the analysis's one-line message: exit 2) or

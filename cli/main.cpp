@@ -304,6 +304,7 @@ int main(int argc, char** argv) {
   addBenchCommand(app, commands, model_options);
   duet::cli::addSweepCommand(app, commands);
   duet::cli::addProtocolCommand(app, commands);
+  duet::cli::addStatusCommand(app, commands);
   duet::cli::addPlotCommand(app, commands);
   duet::cli::addReportCommand(app, commands);
   duet::cli::addRenderCommand(app, commands);

@@ -21,6 +21,9 @@ add_library(duet_experiments
   src/metrics_json.cpp
   src/signal_helpers.cpp
   src/sweep.cpp
+  src/sweep_folder.cpp
+  src/slurm.cpp
+  src/slurm_status.cpp
   src/protocol.cpp
   src/protocol_population.cpp
   src/questionnaire.cpp

@@ -10,12 +10,13 @@ set(DUET_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 #   unit  fast checks of laws, models and parsers (`ctest -L unit`: well under a minute)
 #   sim   simulated trials, walks and the coupled follower (seconds to a minute per file)
 #   cli   runs the built `duet` executable (CLI marks the dependency on it)
+#   slurm submits to a running Slurm (scripts/local-slurm.sh start); fails when there is none
 # (python/CMakeLists.txt adds the analysis package's tests with the label python.)
 # Tests include "support/duet_test_support.h" for what they share.
 function(duet_test name)
   cmake_parse_arguments(T "CLI" "LABEL" "LIBS" ${ARGN})
-  if(NOT T_LABEL MATCHES "^(unit|sim|cli)$")
-    message(FATAL_ERROR "duet_test(${name}): LABEL must be unit, sim or cli")
+  if(NOT T_LABEL MATCHES "^(unit|sim|cli|slurm)$")
+    message(FATAL_ERROR "duet_test(${name}): LABEL must be unit, sim, cli or slurm")
   endif()
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE duet_experiments GTest::gtest_main ${T_LIBS})
@@ -68,6 +69,8 @@ duet_test(test_sweep LABEL cli CLI)
 duet_test(test_protocol LABEL cli CLI)
 duet_test(test_plot LABEL cli CLI)
 duet_test(test_render_cli LABEL cli CLI LIBS PkgConfig::DUET_TEST_LIBPNG nlohmann_json::nlohmann_json)
+# Sweeps and protocols through sbatch on a real (local, one-node) Slurm.
+duet_test(test_slurm LABEL slurm CLI)
 
 # A downstream project finds the installed package and links against it.
 add_test(NAME install_and_consume

@@ -30,17 +30,6 @@ std::string num(double v) { return formatSignificant(v, kCsvDigits); }
 
 std::string num(const std::optional<double>& v) { return v ? num(*v) : ""; }
 
-/// Checks that `out` does not exist and that its parent can take it. @throws InputError naming --out.
-void checkProtocolOutput(const std::string& out_dir) {
-  if (out_dir.empty()) throw InputError("--out: an output directory is required");
-  const fs::path out(out_dir);
-  if (fs::exists(out)) throw InputError("--out: '" + out_dir + "' already exists");
-  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
-  std::error_code ec;
-  fs::create_directories(parent, ec);
-  if (ec || access(parent.c_str(), W_OK) != 0) throw InputError("--out: cannot create '" + out_dir + "'");
-}
-
 /// One distinct trial to simulate, and its folder under runs/.
 struct Run {
   std::string name;
@@ -87,21 +76,35 @@ RunPlan planRuns(const ProtocolSpec& spec, const std::vector<Participant>& parti
   return plan;
 }
 
-/// Runs every trial into DIR/runs/NAME in child processes. @throws InputError or
-/// std::runtime_error naming the first trial that failed.
+/// Runs the shard's unfinished trials into DIR/runs/NAME in child processes, each folder
+/// appearing atomically. @throws InputError or std::runtime_error naming the first trial that
+/// failed, after every other has run.
 void runTrials(const std::shared_ptr<const robot::RobotModel>& model, const std::vector<Run>& runs,
-               const fs::path& dir, int jobs, const std::function<void(int, int, int)>& progress) {
-  fs::create_directories(dir / "runs");
+               const fs::path& dir, const ProtocolSpec& spec, ProtocolResult& res,
+               const std::function<void(int, int, int)>& progress) {
   std::vector<std::function<int()>> tasks;
-  for (const auto& r : runs)
-    tasks.push_back([&model, &r, &dir] {
-      runTrialFolder(model, r.params, (dir / "runs" / r.name).string());
+  std::vector<std::size_t> which;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (spec.merge_only || int(i) % spec.shard.count != spec.shard.index) continue;
+    ++res.in_shard;
+    const fs::path folder = dir / "runs" / runs[i].name;
+    if (fs::exists(folder / "metrics.json")) {
+      ++res.skipped;
+      continue;
+    }
+    which.push_back(i);
+    tasks.push_back([&model, &r = runs[i], folder] {
+      writeDirectoryAtomically(folder.string(), [&](const std::string& tmp) { runTrialFolder(model, r.params, tmp); });
       return 0;
     });
-  const auto status = runInChildren(tasks, jobs, progress);
-  for (std::size_t i = 0; i < status.size(); ++i)
-    if (status[i] == 2) throw InputError("trial " + runs[i].name + ": bad input (see above)");
-    else if (status[i] != 0) throw std::runtime_error("trial " + runs[i].name + " failed (exit " + std::to_string(status[i]) + ")");
+  }
+  const auto status = runInChildren(tasks, spec.jobs, progress);
+  res.ran = int(std::count(status.begin(), status.end(), 0));
+  for (std::size_t k = 0; k < status.size(); ++k) {
+    const std::string& name = runs[which[k]].name;
+    if (status[k] == 2) throw InputError("trial " + name + ": bad input (see above)");
+    if (status[k] != 0) throw std::runtime_error("trial " + name + " failed (exit " + std::to_string(status[k]) + ")");
+  }
 }
 
 std::optional<double> optionalNumber(const nlohmann::json& v) {
@@ -233,6 +236,8 @@ std::string formatParticipantsCsv(const std::vector<Participant>& participants,
   return part.str();
 }
 
+std::vector<std::string> runNames(const RunPlan& plan);
+
 nlohmann::json protocolJson(const ProtocolSpec& spec, const RunPlan& plan) {
   const auto& r = spec.response;
   return {{"participants", spec.participants},
@@ -244,30 +249,81 @@ nlohmann::json protocolJson(const ProtocolSpec& spec, const RunPlan& plan) {
             {"scale_use_log_sd", r.scale_use_log_sd},
             {"rating_noise_sd", r.noise_sd},
             {"expectation_weight", r.expectation_weight}}},
-          {"base_config", plan.base_config}};
+          {"base_config", plan.base_config},
+          {"run_names", runNames(plan)}};
+}
+
+std::vector<std::string> runNames(const RunPlan& plan) {
+  std::vector<std::string> names;
+  for (const auto& r : plan.runs) names.push_back(r.name);
+  return names;
+}
+
+/// Creates DIR with its definition, or checks that DIR holds this protocol. @throws InputError.
+void prepareFolder(const ProtocolSpec& spec, const nlohmann::json& definition) {
+  if (spec.out.empty()) throw InputError("--out: an output directory is required");
+  const fs::path dir(spec.out), def_path = dir / "protocol.json";
+  if (fs::exists(dir)) {
+    if (!fs::is_directory(dir)) throw InputError("--out: '" + spec.out + "' is not a directory");
+    if (fs::exists(def_path)) {
+      nlohmann::json old;
+      try {
+        old = nlohmann::json::parse(readFile(def_path));
+      } catch (const std::exception&) {
+        throw InputError("--out: '" + def_path.string() + "' is not a protocol definition");
+      }
+      if (old != definition)
+        throw InputError("--out: '" + spec.out + "' holds a different protocol (" + def_path.string() + ")");
+    } else if (!fs::is_empty(dir)) {
+      throw InputError("--out: '" + spec.out + "' exists and is not a protocol folder");
+    }
+  }
+  std::error_code ec;
+  fs::create_directories(dir / "runs", ec);
+  if (ec || access(dir.c_str(), W_OK) != 0) throw InputError("--out: cannot create '" + spec.out + "'");
+  if (!fs::exists(def_path)) writeSharedFile(def_path.string(), definition.dump(2) + "\n");
+}
+
+/// The population, the plan and the prepared folder. @throws InputError.
+struct Prepared {
+  ProtocolResult res;
+  RunPlan plan;
+};
+
+Prepared prepare(const ProtocolSpec& spec) {
+  spec.response.validate();
+  if (spec.jobs < 1) throw InputError("--jobs: must be >= 1");
+  Prepared p;
+  p.res.participants = sampleParticipants(spec.participants, spec.seed, spec.response);
+  p.plan = planRuns(spec, p.res.participants);
+  p.res.runs = int(p.plan.runs.size());
+  for (const auto& r : p.plan.runs) p.res.longest_trial_s = std::max(p.res.longest_trial_s, r.params.duration_s);
+  prepareFolder(spec, protocolJson(spec, p.plan));
+  return p;
 }
 
 }  // namespace
 
+ProtocolResult prepareProtocol(const ProtocolSpec& spec) { return prepare(spec).res; }
+
 ProtocolResult runProtocol(std::shared_ptr<const robot::RobotModel> model, const ProtocolSpec& spec,
                            const std::function<void(int, int, int)>& progress) {
-  spec.response.validate();
-  checkProtocolOutput(spec.out);
-  ProtocolResult res;
-  res.participants = sampleParticipants(spec.participants, spec.seed, spec.response);
-  const RunPlan plan = planRuns(spec, res.participants);
-  res.runs = int(plan.runs.size());
-  const bool written = writeDirectoryAtomically(spec.out, [&](const std::string& tmp_dir) {
-    const fs::path tmp(tmp_dir);
-    runTrials(model, plan.runs, tmp, spec.jobs, progress);
-    res.rows = answerAll(res.participants, plan, readRunOutcomes(tmp, plan.runs), spec, res.sessions);
-    res.signals = summariseSignals(res.rows, int(res.participants.size()));
-    writeFileAtomically(tmp / "trials.csv", formatTrialsCsv(res.rows));
-    writeFileAtomically(tmp / "signals.csv", formatSignalsCsv(res.signals));
-    writeFileAtomically(tmp / "participants.csv", formatParticipantsCsv(res.participants, res.sessions));
-    writeFileAtomically(tmp / "protocol.json", protocolJson(spec, plan).dump(2) + "\n");
-  });
-  if (!written) throw InputError("--out: '" + spec.out + "' appeared while the protocol ran");
+  Prepared p = prepare(spec);
+  ProtocolResult& res = p.res;
+  const fs::path dir(spec.out);
+  const FolderLock lock(spec.out, spec.merge_only ? FolderLock::Mode::shared : lockModeFor(spec.shard), spec.shard);
+  removeStaleTemporaries(spec.out);  // a killed table write's
+  removeStaleTemporaries((dir / "runs").string());  // killed trials' folders
+  runTrials(model, p.plan.runs, dir, spec, res, progress);
+  removeStaleTemporaries((dir / "runs").string());  // a killed run's child may have outlived the first look
+  for (const auto& r : p.plan.runs)
+    if (!fs::exists(dir / "runs" / r.name / "metrics.json")) res.missing.push_back(r.name);
+  if (!res.complete()) return res;  // the tables need every participant's every trial
+  res.rows = answerAll(res.participants, p.plan, readRunOutcomes(dir, p.plan.runs), spec, res.sessions);
+  res.signals = summariseSignals(res.rows, int(res.participants.size()));
+  writeSharedFile((dir / "trials.csv").string(), formatTrialsCsv(res.rows));
+  writeSharedFile((dir / "signals.csv").string(), formatSignalsCsv(res.signals));
+  writeSharedFile((dir / "participants.csv").string(), formatParticipantsCsv(res.participants, res.sessions));
   return res;
 }
 

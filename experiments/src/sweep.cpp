@@ -1,8 +1,5 @@
 #include "duet/experiments/sweep.h"
 
-#include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -63,83 +60,6 @@ Shard parseShard(const std::string& spec) {
   return {int(i), int(n)};
 }
 
-std::vector<int> runInChildren(const std::vector<std::function<int()>>& tasks, int jobs,
-                               const std::function<void(int, int, int)>& progress) {
-  jobs = std::max(1, jobs);
-  std::vector<int> status(tasks.size(), -1);
-  std::map<pid_t, std::size_t> running;
-  std::size_t next = 0;
-  int done = 0;
-  const pid_t parent = getpid();
-  auto report = [&] {
-    if (progress) progress(done, int(tasks.size()), int(running.size()));
-  };
-  report();
-  while (next < tasks.size() || !running.empty()) {
-    while (next < tasks.size() && int(running.size()) < jobs) {
-      std::cout.flush();
-      std::cerr.flush();
-      const pid_t pid = fork();
-      if (pid < 0) throw std::runtime_error("fork failed");
-      if (pid == 0) {
-        prctl(PR_SET_PDEATHSIG, SIGKILL);
-        if (getppid() != parent) _exit(1);  // the parent died before prctl
-        int code = 1;
-        try {
-          code = tasks[next]();
-        } catch (const InputError& e) {
-          std::cerr << "duet: " << e.what() << "\n";
-          code = 2;
-        } catch (const std::exception& e) {
-          std::cerr << "duet: internal error: " << e.what() << "\n";
-          code = 1;
-        }
-        std::cout.flush();
-        std::cerr.flush();
-        _exit(code);
-      }
-      running[pid] = next++;
-      report();
-    }
-    int ws = 0;
-    const pid_t pid = waitpid(-1, &ws, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;
-      throw std::runtime_error("waitpid failed");
-    }
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;
-    status[it->second] = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + (WIFSIGNALED(ws) ? WTERMSIG(ws) : 0);
-    running.erase(it);
-    ++done;
-    report();
-  }
-  return status;
-}
-
-bool writeDirectoryAtomically(const std::string& dir, const std::function<void(const std::string&)>& fill) {
-  const fs::path target(dir);
-  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  const fs::path tmp = parent / ("." + target.filename().string() + ".tmp." + std::to_string(getpid()));
-  fs::remove_all(tmp);
-  fs::create_directories(tmp);
-  try {
-    fill(tmp.string());
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    throw;
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);  // fails if target exists and is not empty
-  if (ec) {
-    fs::remove_all(tmp, ec);
-    if (fs::exists(target)) return false;
-    throw std::runtime_error("cannot rename " + tmp.string() + " to " + target.string());
-  }
-  return true;
-}
-
 std::vector<SweepPoint> expandSweep(const SweepSpec& spec) {
   if (spec.grid.empty()) throw InputError("--grid: at least one KEY=LO:HI:N is required");
   std::size_t total = 1;
@@ -186,38 +106,11 @@ nlohmann::json sweepDefinition(const SweepSpec& spec, const std::vector<SweepPoi
   return {{"signals", points.front().params.leading->signals.name()}, {"grid", grid}, {"base_config", base}};
 }
 
-/// Whether pid names a running process. A killed point's child can stay a zombie (dead, not yet
-/// reaped: an init that does not reap in a container) and kill(pid, 0) still succeeds on it.
-bool isRunning(pid_t pid) {
-  if (kill(pid, 0) != 0) return false;
-  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
-  std::string line;
-  if (!std::getline(stat, line)) return true;  // no /proc: trust kill()
-  const auto paren = line.rfind(')');  // "pid (comm) state ...": comm may hold spaces
-  const char state = paren != std::string::npos && paren + 2 < line.size() ? line[paren + 2] : '?';
-  return state != 'Z' && state != 'X';
-}
-
-/// Leftovers of killed runs: temporary point folders that never got their final name. A running
-/// process's (another shard writing into the same folder) is left alone.
-void removeStaleTemporaries(const fs::path& dir) {
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string name = e.path().filename().string();
-    const auto dot = name.rfind('.');
-    if (name.rfind(".point_", 0) != 0 || dot == std::string::npos) continue;
-    const long pid = std::atol(name.c_str() + dot + 1);
-    if (pid > 0 && isRunning(pid_t(pid))) continue;
-    fs::remove_all(e.path(), ec);
-  }
-}
-
 }  // namespace
 
-SweepReport runSweep(std::shared_ptr<const robot::RobotModel> model, const SweepSpec& spec,
-                     const std::function<void(int, int, int)>& progress) {
+std::vector<SweepPoint> prepareSweep(const SweepSpec& spec) {
   if (spec.out.empty()) throw InputError("--out: an output directory is required");
-  const std::vector<SweepPoint> points = expandSweep(spec);
+  std::vector<SweepPoint> points = expandSweep(spec);
   const fs::path dir(spec.out);
   const nlohmann::json definition = sweepDefinition(spec, points);
   const fs::path def_path = dir / "sweep.json";
@@ -240,15 +133,23 @@ SweepReport runSweep(std::shared_ptr<const robot::RobotModel> model, const Sweep
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) throw InputError("--out: cannot create '" + spec.out + "'");
   if (access(dir.c_str(), W_OK) != 0) throw InputError("--out: '" + spec.out + "' is not writable");
-  if (!fs::exists(def_path)) writeFileAtomically(def_path, definition.dump(2) + "\n");
+  if (!fs::exists(def_path)) writeSharedFile(def_path.string(), definition.dump(2) + "\n");
+  return points;
+}
+
+SweepReport runSweep(std::shared_ptr<const robot::RobotModel> model, const SweepSpec& spec,
+                     const std::function<void(int, int, int)>& progress) {
+  const std::vector<SweepPoint> points = prepareSweep(spec);
+  const fs::path dir(spec.out);
+  const FolderLock lock(spec.out, spec.merge_only ? FolderLock::Mode::shared : lockModeFor(spec.shard), spec.shard);
   // Leftovers of killed runs: temporary folders that never got their final name.
-  removeStaleTemporaries(dir);
+  removeStaleTemporaries(spec.out);
 
   SweepReport rep;
   rep.total = int(points.size());
   std::vector<std::function<int()>> tasks;
   for (const auto& pt : points) {
-    if (pt.index % spec.shard.count != spec.shard.index) continue;
+    if (spec.merge_only || pt.index % spec.shard.count != spec.shard.index) continue;
     ++rep.in_shard;
     if (fs::exists(dir / pt.name / "metrics.json")) {
       ++rep.skipped;
@@ -266,9 +167,12 @@ SweepReport runSweep(std::shared_ptr<const robot::RobotModel> model, const Sweep
   }
   const auto status = runInChildren(tasks, spec.jobs, progress);
   for (int s : status) (s == 0 ? rep.ran : rep.failed)++;
-  removeStaleTemporaries(dir);  // again: a killed run's child may have outlived the first look
+  removeStaleTemporaries(spec.out);  // again: a killed run's child may have outlived the first look
   writeSweepCsv(spec.out, points);
-  for (const auto& pt : points) rep.finished += fs::exists(dir / pt.name / "metrics.json") ? 1 : 0;
+  for (const auto& pt : points) {
+    if (fs::exists(dir / pt.name / "metrics.json")) ++rep.finished;
+    else rep.missing.push_back(pt.name);
+  }
   return rep;
 }
 
@@ -299,7 +203,7 @@ void writeSweepCsv(const std::string& dir, const std::vector<SweepPoint>& points
       for (const auto& [k, v] : points.front().values) csv << "," << csvField(k);
     csv << "\n";
   }
-  writeFileAtomically(fs::path(dir) / "sweep.csv", csv.str());
+  writeSharedFile((fs::path(dir) / "sweep.csv").string(), csv.str());
 }
 
 }  // namespace duet::experiments

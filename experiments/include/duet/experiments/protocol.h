@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "duet/experiments/sweep.h"
 #include "duet/robot/robot.h"
 
 namespace duet::experiments {
@@ -139,6 +140,8 @@ struct ProtocolSpec {
   std::vector<std::string> sets;
   ResponseModelParams response;
   int jobs = 1;
+  Shard shard;              ///< runs only the distinct trials with index % count == index
+  bool merge_only = false;  ///< run nothing: the tables from the finished trials
   std::string out;
 };
 
@@ -147,12 +150,24 @@ struct ProtocolResult {
   std::vector<SessionAnswers> sessions;  ///< one per participant
   std::vector<TrialRow> rows;
   std::vector<SignalRow> signals;
-  int runs = 0;  ///< distinct trials simulated
+  int runs = 0;  ///< distinct trials (DIR/runs/ holds each once)
+  int in_shard = 0, skipped = 0, ran = 0;  ///< of the runs: this shard's, already finished, run now
+  std::vector<std::string> missing;        ///< runs not finished at the end (any shard)
+  bool complete() const { return missing.empty(); }
+  double longest_trial_s = 0;              ///< trial.duration_s of the runs, s
 };
 
-/// Runs the protocol and writes DIR/{trials,signals,participants}.csv, DIR/protocol.json and
-/// DIR/runs/ (each distinct trial once); DIR appears atomically when everything is done.
-/// @throws duet::InputError for bad input (nothing written), std::runtime_error if a run fails.
+/// Checks the protocol, creates DIR and writes DIR/protocol.json (its definition, with every
+/// run's name) unless there: what a shard or a Slurm submission needs first. Returns the
+/// population and the runs' count (no rows). @throws duet::InputError for bad input (nothing
+/// written) or a DIR that holds something else.
+ProtocolResult prepareProtocol(const ProtocolSpec& spec);
+
+/// Runs the shard's missing distinct trials into DIR/runs/NAME (each appears atomically; a
+/// rerun skips the finished ones and removes killed runs' temporaries) and, once every run is
+/// finished, writes DIR/{trials,signals,participants}.csv from them, so a sharded or resumed
+/// protocol writes the same files as one uninterrupted run. Holds DIR's FolderLock.
+/// @throws duet::InputError for bad input, std::runtime_error if a run fails (after the others).
 ProtocolResult runProtocol(std::shared_ptr<const robot::RobotModel> model, const ProtocolSpec& spec,
                            const std::function<void(int, int, int)>& progress = {});
 

@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -41,7 +42,51 @@ std::vector<int> runInChildren(const std::vector<std::function<int()>>& tasks, i
 
 /// Writes `dir` atomically: `fill` writes into a fresh sibling temporary directory, which is
 /// then renamed to `dir`. Returns false (and removes the temporary) if `dir` appeared meanwhile.
+/// The temporary is named temporaryName(dir) so that others can tell whether its owner lives.
 bool writeDirectoryAtomically(const std::string& dir, const std::function<void(const std::string&)>& fill);
+
+/// Writes `path` through a temporary named temporaryName(path) and a rename, so that concurrent
+/// writers of the same table (array tasks) each replace it whole and never share a temporary.
+void writeSharedFile(const std::string& path, const std::string& text);
+
+/// The owner of a temporary file or folder, recorded in its name: ".NAME.tmp~HOST~PID~JOB"
+/// (JOB: $SLURM_JOB_ID, empty outside Slurm). A pid alone cannot tell on a cluster, where the
+/// folder is shared by processes on several nodes.
+struct TemporaryOwner {
+  std::string target;  ///< NAME: what the temporary becomes
+  std::string host, job;
+  long pid = 0;
+  std::string describe() const;  ///< "host H, pid P[, job J]"
+};
+/// The sibling temporary of `path` owned by this process.
+std::string temporaryName(const std::string& path);
+/// The owner recorded in a directory entry's name; nullopt for anything else.
+std::optional<TemporaryOwner> parseTemporaryName(const std::string& filename);
+/// Whether the owner may still be writing: its Slurm job is still queued or running (squeue),
+/// or it is this host's live process. A process on another host with no job cannot be asked,
+/// and counts as alive (its temporary is left alone).
+bool temporaryOwnerAlive(const TemporaryOwner& owner);
+/// Removes the temporaries in `dir` whose owner is dead (leftovers of killed runs).
+void removeStaleTemporaries(const std::string& dir);
+
+/// Keeps two runs on one folder apart with flock(2) on DIR/.lock, held until destruction (the
+/// parent holds it; its children inherit it). A whole run (shard 0/1) takes it exclusively; a
+/// shard, a merge or a submission to Slurm shares it, and a shard takes DIR/.lock.I-of-N
+/// exclusively too, so array tasks run side by side but never twice the same shard, and never
+/// beside a whole run. @throws duet::InputError naming --out and the folder when it is taken.
+class FolderLock {
+ public:
+  enum class Mode { whole, shard, shared };
+  FolderLock(const std::string& dir, Mode mode, const Shard& shard = {});
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  std::vector<int> fds_;
+};
+/// The mode for a run of `shard`: whole for 0/1, else shard.
+FolderLock::Mode lockModeFor(const Shard& shard);
 
 struct SweepSpec {
   std::string signals;
@@ -51,6 +96,7 @@ struct SweepSpec {
   int jobs = 1;
   Shard shard;
   std::string out;
+  bool merge_only = false;  ///< run nothing: rebuild sweep.csv from the finished points
 };
 
 struct SweepPoint {
@@ -69,10 +115,15 @@ struct SweepReport {
   int skipped = 0;    ///< already finished
   int ran = 0, failed = 0;
   int finished = 0;   ///< folders present at the end (any shard)
+  std::vector<std::string> missing;  ///< points not finished at the end (any shard)
 };
 
-/// Runs the shard's missing points and rewrites DIR/sweep.csv. DIR/sweep.json records the
-/// sweep's definition; a DIR holding a different sweep is an InputError.
+/// Checks the sweep, creates DIR and writes DIR/sweep.json (the definition) unless there;
+/// returns the points. A DIR holding a different sweep, or something else, is an InputError.
+std::vector<SweepPoint> prepareSweep(const SweepSpec& spec);
+
+/// Runs the shard's missing points (none with merge_only) and rewrites DIR/sweep.csv, holding
+/// DIR's FolderLock. prepareSweep() first.
 SweepReport runSweep(std::shared_ptr<const robot::RobotModel> model, const SweepSpec& spec,
                      const std::function<void(int, int, int)>& progress = {});
 
