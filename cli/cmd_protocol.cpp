@@ -93,10 +93,11 @@ void addProtocolCommand(CLI::App& app, CommandList& commands) {
       });
       if (!spec.merge_only) progress.finishCount("trials simulated");
       if (!res.complete()) {
-        std::cout << "protocol: shard " << spec.shard.index << "/" << spec.shard.count << ": " << res.in_shard
-                  << " of " << res.runs << " distinct trials, " << res.skipped << " already done, " << res.ran
-                  << " run; " << res.runs - int(res.missing.size()) << "/" << res.runs
-                  << " finished, the tables when all are\n";
+        std::cout << "protocol: ";
+        if (!spec.merge_only)
+          std::cout << "shard " << spec.shard.index << "/" << spec.shard.count << ": " << res.in_shard << " of "
+                    << res.runs << " distinct trials, " << res.skipped << " already done, " << res.ran << " run; ";
+        std::cout << res.runs - int(res.missing.size()) << "/" << res.runs << " finished, the tables when all are\n";
         if (!spec.merge_only) return 0;
         for (const auto& name : res.missing) std::cout << "missing " << name << "\n";
         return 1;

@@ -11,6 +11,9 @@
 #include <set>
 #include <sstream>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include "duet/experiments/protocol.h"
 
 #include "support/duet_test_support.h"
@@ -250,6 +253,50 @@ TEST(Protocol, RunsEndToEndWithTheFollowerAndItsReport) {
   for (const char* f : {"trials.csv", "signals.csv", "participants.csv"})
     EXPECT_EQ(readText(out / f), readText(same / f)) << f;
   EXPECT_FALSE(fs::exists(same / "report.md"));
+}
+
+TEST(Protocol, ShardedAndResumedWriteTheSameTablesAsOneRun) {
+  // Two shards into one folder, the first one killed-like (a dead owner's temporary left in
+  // runs/), write byte for byte the tables of one uninterrupted run.
+  duet::test::TempDir root("protocol_shards");
+  const fs::path whole = root.path() / "whole", sharded = root.path() / "sharded";
+  const std::string args = "protocol --participants 1 --seed 5 --set trial.duration_s=3 --no-report ";
+  ASSERT_EQ(duet::test::runCliShell(args + "--jobs 2 --out " + whole.string()).code, 0);
+  const auto first = duet::test::runCliShell(args + "--shard 0/2 --out " + sharded.string());
+  ASSERT_EQ(first.code, 0) << first.err;
+  EXPECT_NE(first.out.find("7/13 finished, the tables when all are"), std::string::npos) << first.out;
+  EXPECT_FALSE(fs::exists(sharded / "trials.csv"));
+  const auto status = duet::test::runCliShell("status " + sharded.string());
+  EXPECT_EQ(status.out.substr(0, status.out.find('\n')),
+            "protocol " + sharded.string() + ": 13 distinct trials, 7 finished, 0 running, 6 missing");
+  // The merge alone lists what is missing and fails while anything is.
+  const auto merge = duet::test::runCliShell(args + "--merge --out " + sharded.string());
+  EXPECT_EQ(merge.code, 1);
+  EXPECT_EQ(countLines(merge.out), 1 + 6) << merge.out;
+  EXPECT_NE(merge.out.find("\nmissing run_0001_"), std::string::npos) << merge.out;
+  // A killed trial's temporary: its owner (a reaped child) is dead.
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  waitpid(child, nullptr, 0);
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  const fs::path stale = sharded / "runs" / (".run_0001_x.tmp~" + std::string(host) + "~" + std::to_string(child) + "~");
+  fs::create_directories(stale);
+  std::ofstream(stale / "half.csv") << "t\n";
+  const auto second = duet::test::runCliShell(args + "--shard 1/2 --out " + sharded.string());
+  ASSERT_EQ(second.code, 0) << second.err;
+  EXPECT_FALSE(fs::exists(stale));
+  for (const char* f : {"trials.csv", "signals.csv", "participants.csv", "protocol.json"})
+    EXPECT_EQ(readText(sharded / f), readText(whole / f)) << f;
+  // A rerun of the whole protocol runs nothing and leaves the tables as they were.
+  const auto again = duet::test::runCliShell(args + "--out " + sharded.string());
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_NE(again.out.find("(0 run now)"), std::string::npos) << again.out;
+  EXPECT_EQ(readText(sharded / "trials.csv"), readText(whole / "trials.csv"));
+  // Another protocol into the same folder is refused, naming it.
+  const auto other = duet::test::runCliShell("protocol --participants 1 --seed 6 --out " + sharded.string());
+  EXPECT_EQ(other.code, 2);
+  EXPECT_NE(other.err.find("holds a different protocol"), std::string::npos) << other.err;
 }
 
 TEST(Protocol, BadInputExitsWithOneLine) {

@@ -1,5 +1,6 @@
 // duet sweep: grid parsing, a killed and resumed sweep equals an uninterrupted one, the cue
-// physics along the grid, and bad input (exit 2, one line naming it, no output folder).
+// physics along the grid, bad input (exit 2, one line naming it, no output folder), the
+// folder's lock, temporaries that name their owner, and tables safe against concurrent writers.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -205,6 +206,98 @@ TEST(Sweep, BadInputExitsTwoWithOneLineAndNoFolder) {
     EXPECT_FALSE(fs::exists(out)) << c.names;
   }
   fs::remove_all(root);
+}
+
+TEST(SweepFolder, LockKeepsTwoRunsApartButLetsShardsShare) {
+  duet::test::TempDir root("sweep_lock");
+  const std::string dir = root.path().string();
+  using Mode = FolderLock::Mode;
+  {
+    const FolderLock whole(dir, Mode::whole);
+    // flock(2) locks belong to the open file: a second open in this process conflicts too.
+    EXPECT_THROW(FolderLock(dir, Mode::whole), duet::InputError);
+    EXPECT_THROW(FolderLock(dir, Mode::shard, parseShard("0/2")), duet::InputError);
+    EXPECT_THROW(FolderLock(dir, Mode::shared), duet::InputError);
+    // The CLI refuses with exit 2 and one line naming the folder, and writes nothing.
+    const CliRun r = runCli(with(kGrid, {"--out", dir}));
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("'" + dir + "' is in use"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(root.path() / "point_0000"));
+  }
+  {
+    const FolderLock a(dir, Mode::shard, parseShard("0/2")), b(dir, Mode::shard, parseShard("1/2"));
+    const FolderLock merge(dir, Mode::shared);
+    EXPECT_THROW(FolderLock(dir, Mode::shard, parseShard("1/2")), duet::InputError);  // the same shard twice
+    EXPECT_THROW(FolderLock(dir, Mode::whole), duet::InputError);
+  }
+  EXPECT_NO_THROW(FolderLock(dir, Mode::whole));  // released with its holders
+}
+
+TEST(SweepFolder, TemporariesNameTheirOwner) {
+  duet::test::TempDir root("sweep_tmp");
+  const std::string target = (root.path() / "point_0003").string();
+  const std::string mine = fs::path(temporaryName(target)).filename().string();
+  const auto owner = parseTemporaryName(mine);
+  ASSERT_TRUE(owner);
+  EXPECT_EQ(owner->target, "point_0003");
+  EXPECT_EQ(owner->pid, long(getpid()));
+  EXPECT_TRUE(temporaryOwnerAlive(*owner));
+  EXPECT_FALSE(parseTemporaryName("point_0003"));
+  EXPECT_FALSE(parseTemporaryName(".lock.0-of-2"));
+  // A reaped child's pid names no process: its temporary is stale and removed; a live owner's
+  // (this process) and another host's without a job (cannot be asked) stay.
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  waitpid(child, nullptr, 0);
+  TemporaryOwner dead = *owner;
+  dead.pid = child;
+  const std::string dead_name = ".point_0004.tmp~" + dead.host + "~" + std::to_string(child) + "~";
+  ASSERT_TRUE(parseTemporaryName(dead_name));
+  EXPECT_FALSE(temporaryOwnerAlive(*parseTemporaryName(dead_name)));
+  const std::string other = ".point_0005.tmp~no-such-host.example~1~";
+  for (const auto& n : {mine, dead_name, other}) fs::create_directories(root.path() / n);
+  removeStaleTemporaries(root.path().string());
+  EXPECT_TRUE(fs::exists(root.path() / mine));
+  EXPECT_FALSE(fs::exists(root.path() / dead_name));
+  EXPECT_TRUE(fs::exists(root.path() / other));
+}
+
+TEST(SweepFolder, ConcurrentTableWritersEachReplaceItWhole) {
+  // 8 processes rewrite one table 50 times each, with texts of different lengths: every read
+  // sees one writer's whole text, and no temporary is left.
+  duet::test::TempDir root("sweep_concurrent");
+  const std::string table = (root.path() / "sweep.csv").string();
+  auto text = [](int w) { return std::string(std::size_t(1000 + 997 * w), char('a' + w)) + "\n"; };
+  std::vector<pid_t> writers;
+  for (int w = 0; w < 8; ++w) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      int code = 0;
+      try {
+        for (int k = 0; k < 50; ++k) writeSharedFile(table, text(w));
+      } catch (...) {
+        code = 1;
+      }
+      _exit(code);
+    }
+    writers.push_back(pid);
+  }
+  int torn = 0, reads = 0;
+  for (int k = 0; k < 200; ++k) {
+    const std::string got = readText(table);
+    if (got.empty()) continue;  // not written yet
+    ++reads;
+    const int w = got[0] - 'a';
+    torn += w < 0 || w >= 8 || got != text(w);
+  }
+  for (pid_t pid : writers) {
+    int ws = 0;
+    waitpid(pid, &ws, 0);
+    EXPECT_TRUE(WIFEXITED(ws) && WEXITSTATUS(ws) == 0) << "a writer failed";
+  }
+  EXPECT_EQ(torn, 0) << "of " << reads << " reads";
+  EXPECT_EQ(std::distance(fs::directory_iterator(root.path()), fs::directory_iterator()), 1);
 }
 
 }  // namespace

@@ -259,59 +259,58 @@ std::vector<std::string> runNames(const RunPlan& plan) {
   return names;
 }
 
-/// Creates DIR with its definition, or checks that DIR holds this protocol. @throws InputError.
-void prepareFolder(const ProtocolSpec& spec, const nlohmann::json& definition) {
-  if (spec.out.empty()) throw InputError("--out: an output directory is required");
+/// Checks that DIR holds this protocol (or nothing yet) and writes its definition, under DIR's
+/// lock. @throws InputError.
+void writeDefinition(const ProtocolSpec& spec, const nlohmann::json& definition) {
   const fs::path dir(spec.out), def_path = dir / "protocol.json";
-  if (fs::exists(dir)) {
-    if (!fs::is_directory(dir)) throw InputError("--out: '" + spec.out + "' is not a directory");
-    if (fs::exists(def_path)) {
-      nlohmann::json old;
-      try {
-        old = nlohmann::json::parse(readFile(def_path));
-      } catch (const std::exception&) {
-        throw InputError("--out: '" + def_path.string() + "' is not a protocol definition");
-      }
-      if (old != definition)
-        throw InputError("--out: '" + spec.out + "' holds a different protocol (" + def_path.string() + ")");
-    } else if (!fs::is_empty(dir)) {
-      throw InputError("--out: '" + spec.out + "' exists and is not a protocol folder");
+  if (fs::exists(def_path)) {
+    nlohmann::json old;
+    try {
+      old = nlohmann::json::parse(readFile(def_path));
+    } catch (const std::exception&) {
+      throw InputError("--out: '" + def_path.string() + "' is not a protocol definition");
     }
+    if (old != definition)
+      throw InputError("--out: '" + spec.out + "' holds a different protocol (" + def_path.string() + ")");
+  } else if (!holdsOnlyLocks(spec.out)) {
+    throw InputError("--out: '" + spec.out + "' exists and is not a protocol folder");
+  } else {
+    writeSharedFile(def_path.string(), definition.dump(2) + "\n");
   }
-  std::error_code ec;
-  fs::create_directories(dir / "runs", ec);
-  if (ec || access(dir.c_str(), W_OK) != 0) throw InputError("--out: cannot create '" + spec.out + "'");
-  if (!fs::exists(def_path)) writeSharedFile(def_path.string(), definition.dump(2) + "\n");
+  fs::create_directories(dir / "runs");
 }
 
-/// The population, the plan and the prepared folder. @throws InputError.
+/// The population, the plan, and the folder prepared and locked. @throws InputError.
 struct Prepared {
   ProtocolResult res;
   RunPlan plan;
+  std::unique_ptr<FolderLock> lock;
 };
 
-Prepared prepare(const ProtocolSpec& spec) {
+Prepared prepare(const ProtocolSpec& spec, FolderLock::Mode mode) {
   spec.response.validate();
   if (spec.jobs < 1) throw InputError("--jobs: must be >= 1");
+  if (spec.out.empty()) throw InputError("--out: an output directory is required");
   Prepared p;
   p.res.participants = sampleParticipants(spec.participants, spec.seed, spec.response);
   p.plan = planRuns(spec, p.res.participants);
   p.res.runs = int(p.plan.runs.size());
   for (const auto& r : p.plan.runs) p.res.longest_trial_s = std::max(p.res.longest_trial_s, r.params.duration_s);
-  prepareFolder(spec, protocolJson(spec, p.plan));
+  createOutputFolder(spec.out);
+  p.lock = std::make_unique<FolderLock>(spec.out, mode, spec.shard);
+  writeDefinition(spec, protocolJson(spec, p.plan));
   return p;
 }
 
 }  // namespace
 
-ProtocolResult prepareProtocol(const ProtocolSpec& spec) { return prepare(spec).res; }
+ProtocolResult prepareProtocol(const ProtocolSpec& spec) { return prepare(spec, FolderLock::Mode::shared).res; }
 
 ProtocolResult runProtocol(std::shared_ptr<const robot::RobotModel> model, const ProtocolSpec& spec,
                            const std::function<void(int, int, int)>& progress) {
-  Prepared p = prepare(spec);
+  Prepared p = prepare(spec, spec.merge_only ? FolderLock::Mode::shared : lockModeFor(spec.shard));
   ProtocolResult& res = p.res;
   const fs::path dir(spec.out);
-  const FolderLock lock(spec.out, spec.merge_only ? FolderLock::Mode::shared : lockModeFor(spec.shard), spec.shard);
   removeStaleTemporaries(spec.out);  // a killed table write's
   removeStaleTemporaries((dir / "runs").string());  // killed trials' folders
   runTrials(model, p.plan.runs, dir, spec, res, progress);

@@ -108,40 +108,47 @@ nlohmann::json sweepDefinition(const SweepSpec& spec, const std::vector<SweepPoi
 
 }  // namespace
 
+namespace {
+
+/// Checks that DIR holds this sweep (or nothing yet) and writes its definition, under DIR's lock.
+void writeDefinition(const SweepSpec& spec, const std::vector<SweepPoint>& points) {
+  const fs::path dir(spec.out), def_path = dir / "sweep.json";
+  const nlohmann::json definition = sweepDefinition(spec, points);
+  if (fs::exists(def_path)) {
+    nlohmann::json old;
+    try {
+      old = nlohmann::json::parse(readFile(def_path));
+    } catch (const std::exception&) {
+      throw InputError("--out: '" + def_path.string() + "' is not a sweep definition");
+    }
+    if (old != definition)
+      throw InputError("--out: '" + spec.out + "' holds a different sweep (" + def_path.string() + ")");
+  } else if (!holdsOnlyLocks(spec.out)) {
+    throw InputError("--out: '" + spec.out + "' exists and is not a sweep folder");
+  } else {
+    writeSharedFile(def_path.string(), definition.dump(2) + "\n");
+  }
+}
+
+}  // namespace
+
 std::vector<SweepPoint> prepareSweep(const SweepSpec& spec) {
   if (spec.out.empty()) throw InputError("--out: an output directory is required");
   std::vector<SweepPoint> points = expandSweep(spec);
-  const fs::path dir(spec.out);
-  const nlohmann::json definition = sweepDefinition(spec, points);
-  const fs::path def_path = dir / "sweep.json";
-  std::error_code ec;
-  if (fs::exists(dir)) {
-    if (!fs::is_directory(dir)) throw InputError("--out: '" + spec.out + "' is not a directory");
-    if (fs::exists(def_path)) {
-      nlohmann::json old;
-      try {
-        old = nlohmann::json::parse(readFile(def_path));
-      } catch (const std::exception&) {
-        throw InputError("--out: '" + def_path.string() + "' is not a sweep definition");
-      }
-      if (old != definition)
-        throw InputError("--out: '" + spec.out + "' holds a different sweep (" + def_path.string() + ")");
-    } else if (!fs::is_empty(dir)) {
-      throw InputError("--out: '" + spec.out + "' exists and is not a sweep folder");
-    }
-  }
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) throw InputError("--out: cannot create '" + spec.out + "'");
-  if (access(dir.c_str(), W_OK) != 0) throw InputError("--out: '" + spec.out + "' is not writable");
-  if (!fs::exists(def_path)) writeSharedFile(def_path.string(), definition.dump(2) + "\n");
+  createOutputFolder(spec.out);
+  const FolderLock lock(spec.out, FolderLock::Mode::shared);
+  writeDefinition(spec, points);
   return points;
 }
 
 SweepReport runSweep(std::shared_ptr<const robot::RobotModel> model, const SweepSpec& spec,
                      const std::function<void(int, int, int)>& progress) {
-  const std::vector<SweepPoint> points = prepareSweep(spec);
+  if (spec.out.empty()) throw InputError("--out: an output directory is required");
+  const std::vector<SweepPoint> points = expandSweep(spec);
   const fs::path dir(spec.out);
+  createOutputFolder(spec.out);
   const FolderLock lock(spec.out, spec.merge_only ? FolderLock::Mode::shared : lockModeFor(spec.shard), spec.shard);
+  writeDefinition(spec, points);
   // Leftovers of killed runs: temporary folders that never got their final name.
   removeStaleTemporaries(spec.out);
 

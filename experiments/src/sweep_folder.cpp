@@ -225,4 +225,20 @@ FolderLock::~FolderLock() {
   for (int fd : fds_) ::close(fd);
 }
 
+void createOutputFolder(const std::string& out) {
+  const fs::path dir(out);
+  if (fs::exists(dir) && !fs::is_directory(dir)) throw InputError("--out: '" + out + "' is not a directory");
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) throw InputError("--out: cannot create '" + out + "'");
+  if (access(dir.c_str(), W_OK) != 0) throw InputError("--out: '" + out + "' is not writable");
+}
+
+bool holdsOnlyLocks(const std::string& dir) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().filename().string().rfind(".lock", 0) != 0) return false;
+  return true;
+}
+
 }  // namespace duet::experiments

@@ -88,6 +88,12 @@ class FolderLock {
 /// The mode for a run of `shard`: whole for 0/1, else shard.
 FolderLock::Mode lockModeFor(const Shard& shard);
 
+/// Creates the output folder `out` (and its parents). @throws duet::InputError naming --out if
+/// it is not a directory, cannot be created or is not writable.
+void createOutputFolder(const std::string& out);
+/// Whether `dir` holds nothing but FolderLock's files (a folder a refused or new run made).
+bool holdsOnlyLocks(const std::string& dir);
+
 struct SweepSpec {
   std::string signals;
   std::vector<GridAxis> grid;
