@@ -22,6 +22,7 @@ packages=(
   ffmpeg                # H.264 video encoding and ffprobe (render)
   gnuplot-nox           # plots (experiments)
   espeak-ng             # the robot's speech as the video's audio track (render, optional)
+  slurm-wlm munge       # a one-node Slurm for the slurm-labelled tests (scripts/local-slurm.sh)
   # the study's analyses (python/duet_analysis, ctest label python): Debian's scientific stack
   python3 python3-pandas python3-scipy python3-statsmodels python3-matplotlib python3-pytest
 )
