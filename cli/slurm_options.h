@@ -53,7 +53,7 @@ inline int submitAndReport(const experiments::SlurmWork& work, const experiments
   const std::string what = work.kind == "sweep" ? "points" : "runs";
   if (sub.array_job.empty()) {
     if (!sub.still_active.empty()) {
-      std::cout << "slurm: nothing to submit: every missing " << what << " is in array job "
+      std::cout << "slurm: nothing to submit: the missing " << what << " are all in array job "
                 << sub.still_active.front() << " (still queued or running); duet status " << work.dir << "\n";
       return 0;
     }
