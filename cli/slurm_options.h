@@ -43,8 +43,15 @@ inline std::string selfExecutable() {
   return ec ? std::string("duet") : p.string();
 }
 
-/// A number as the command line gives it back exactly (17 significant digits).
-inline std::string exactNumber(double v) { return formatSignificant(v, 17); }
+/// A number as the command line gives it back exactly: the fewest of 15..17 significant digits
+/// that read back to the same double (0.3, not 0.29999999999999999).
+inline std::string exactNumber(double v) {
+  for (int digits = 15; digits < 17; ++digits) {
+    const std::string s = formatSignificant(v, digits);
+    if (std::stod(s) == v) return s;
+  }
+  return formatSignificant(v, 17);
+}
 
 /// Submits `work` and prints the job ids (or that nothing is missing). Returns the exit code.
 inline int submitAndReport(const experiments::SlurmWork& work, const experiments::SlurmOptions& options,
