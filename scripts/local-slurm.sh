@@ -71,9 +71,9 @@ start() {
     command -v "$b" >/dev/null || die "$b not found: run scripts/install-deps.sh (slurm-wlm, munge)"
   done
   [ "$(id -u)" -eq 0 ] || die "must run as root (the daemons run as root here)"
-  if [ -f "$dir/slurmctld.pid" ] && kill -0 "$(cat "$dir/slurmctld.pid")" 2>/dev/null; then
-    die "already running (state in $dir); '$0 stop' first"
-  fi
+  # A previous instance (a killed CI run's, a developer's): replaced, so start always gives a
+  # fresh, empty queue.
+  [ -d "$dir" ] && stop >/dev/null
   rm -rf "$dir"
   mkdir -p "$dir/ctld" "$dir/d"
   write_conf
