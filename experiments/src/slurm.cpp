@@ -102,7 +102,7 @@ std::set<int> activeTasks(const std::string& id) {
   std::stringstream ss(c.out);
   std::string task, state;
   while (ss >> task >> state)
-    if (state != "COMPLETED" && state != "CANCELLED" && state != "FAILED" && std::isdigit(task[0]))
+    if (!slurm_detail::jobStateEnded(state) && std::isdigit(static_cast<unsigned char>(task[0])))
       out.insert(std::stoi(task));
   return out;
 }

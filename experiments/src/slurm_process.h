@@ -14,6 +14,10 @@ struct Captured {
 /// Runs argv[0] (searched on PATH) with stdin from /dev/null; stdout and stderr captured.
 Captured capture(const std::vector<std::string>& argv);
 
+/// Whether a job state that squeue prints is final (squeue(1) JOB STATE CODES): the job will not
+/// run (again) by itself.
+bool jobStateEnded(const std::string& state);
+
 /// The first line of `text` (for one-line messages).
 std::string firstLine(const std::string& text);
 

@@ -60,6 +60,12 @@ Captured capture(const std::vector<std::string>& argv) {
   return c;
 }
 
+bool jobStateEnded(const std::string& state) {
+  static const std::set<std::string> ended = {"BOOT_FAIL", "CANCELLED", "COMPLETED", "DEADLINE", "FAILED",
+                                              "NODE_FAIL", "OUT_OF_MEMORY", "PREEMPTED", "TIMEOUT", "SPECIAL_EXIT"};
+  return ended.count(state) > 0;
+}
+
 std::string firstLine(const std::string& text) {
   const auto nl = text.find('\n');
   return nl == std::string::npos ? text : text.substr(0, nl);
@@ -92,13 +98,10 @@ std::optional<bool> slurmJobActive(const std::string& job) {
     if (c.err.find("Invalid job id") != std::string::npos) return false;
     return std::nullopt;
   }
-  // Every state but the final ones (squeue(1) JOB STATE CODES).
-  static const std::set<std::string> ended = {"BOOT_FAIL", "CANCELLED", "COMPLETED", "DEADLINE", "FAILED",
-                                              "NODE_FAIL", "OUT_OF_MEMORY", "PREEMPTED", "TIMEOUT", "SPECIAL_EXIT"};
   std::stringstream ss(c.out);
   std::string state;
   while (ss >> state)
-    if (!ended.count(state)) return true;
+    if (!slurm_detail::jobStateEnded(state)) return true;
   return false;
 }
 
