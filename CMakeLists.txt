@@ -46,6 +46,7 @@ add_subdirectory(human)
 add_subdirectory(coupling)
 add_subdirectory(experiments)
 add_subdirectory(render)
+add_subdirectory(mujoco_twin)  # duet bench's MuJoCo side
 add_subdirectory(cli)
 
 if(DUET_BUILD_TESTS)

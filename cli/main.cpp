@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -13,6 +14,7 @@
 #include "progress.h"
 #include "trial_options.h"
 #include "duet/experiments/bench.h"
+#include "duet/mujoco_twin/twin.h"
 #include "duet/experiments/config.h"
 #include "duet/experiments/metrics.h"
 #include "duet/experiments/standing.h"
@@ -80,18 +82,42 @@ double relativeChange(double a, double b) { return std::abs(a - b) / std::max(st
 
 int runBench(const ModelOptions& o, double duration, double walk_duration, double trial_duration,
              double render_duration) {
-  const auto b = duet::experiments::runBench(loadModel(o), duration, walk_duration, trial_duration);
+  const auto model = loadModel(o);
+  // Side by side in this process, on this core: the coupled standing hold in duet and in its
+  // MuJoCo twin (built from the placed state, mujoco_twin/twin.h), and MuJoCo's own humanoid as
+  // the machine's calibration; every real-time factor below is also given as its ratio to it.
+  auto hold_sim = duet::experiments::makeCoupledHold(model);
+  const auto twin = duet::mujoco_twin::runTwinHold(*hold_sim, duration);
+  const auto hold = duet::experiments::runHold(*hold_sim, duration);
+  double humanoid_rtf = std::nan("");
+  std::cout << "CPU " << duet::mujoco_twin::cpuModel() << ", one core\n";
+  try {
+    const auto h = duet::mujoco_twin::runHumanoid(duration);
+    humanoid_rtf = h.real_time_factor;
+    std::cout << "MuJoCo humanoid (" << h.dofs << " dofs, " << h.step_s * 1e3 << " ms step) " << h.simulated_s
+              << " s  " << h.real_time_factor << "x real time\n";
+  } catch (const std::exception& e) {
+    std::cout << "MuJoCo humanoid: " << e.what() << "\n";
+  }
+  auto vs = [&](double rtf) { return " (" + std::to_string(rtf / humanoid_rtf) + " x MuJoCo humanoid)"; };
+  std::cout << "coupled standing hold " << hold.simulated_s << " s, robot + follower (" << twin.dofs
+            << " dofs), step " << twin.step_s * 1e3 << " ms\n"
+            << "  duet real-time factor                    " << hold.real_time_factor << "x" << vs(hold.real_time_factor) << "\n"
+            << "  MuJoCo twin real-time factor             " << twin.real_time_factor << "x" << vs(twin.real_time_factor) << "\n"
+            << "  duet / MuJoCo twin                       " << hold.real_time_factor / twin.real_time_factor << "\n";
+  hold_sim.reset();
+  const auto b = duet::experiments::runBench(model, duration, walk_duration, trial_duration);
   const auto& s = b.standing;
   const auto& f = b.standing_fine;
   std::cout << "forward dynamics (robot + ground contact)  " << b.forward_dynamics_us << " us\n"
             << "sensor read (encoders, IMU, 4 F/T)         " << b.sensor_read_us << " us\n"
             << "upper-body controller tick (2 hands, 16 j) " << b.upper_body_tick_us << " us\n"
             << "standing " << s.duration_s << " s, control period and step " << b.standing_period_s * 1e3 << " ms\n"
-            << "  real-time factor                         " << s.real_time_factor << "x\n"
+            << "  real-time factor                         " << s.real_time_factor << "x" << vs(s.real_time_factor) << "\n"
             << "  base drift                               " << s.base_drift_m * 1e3 << " mm\n"
             << "  ankle Fz sum / weight                    " << s.ankle_fz_sum_N / (s.mass_kg * duet::kGravity) << "\n"
             << "same with a 10x smaller step (" << b.standing_period_s * 1e2 << " ms)\n"
-            << "  real-time factor                         " << f.real_time_factor << "x\n"
+            << "  real-time factor                         " << f.real_time_factor << "x" << vs(f.real_time_factor) << "\n"
             << "  base drift                               " << f.base_drift_m * 1e3 << " mm\n"
             << "  change of ankle Fz sum                   " << 100 * relativeChange(s.ankle_fz_sum_N, f.ankle_fz_sum_N) << " %\n"
             << "  change of base end position              " << (s.base_end_m - f.base_end_m).norm() * 1e3 << " mm\n"
@@ -100,13 +126,13 @@ int runBench(const ModelOptions& o, double duration, double walk_duration, doubl
     const auto& w = b.walk;
     const auto& wf = b.walk_fine;
     std::cout << "box step " << walk_duration << " s, robot alone, control period and step " << b.walk_period_s * 1e3 << " ms\n"
-              << "  real-time factor                         " << w.real_time_factor << "x ("
+              << "  real-time factor                         " << w.real_time_factor << "x" << vs(w.real_time_factor) << " ("
               << w.duration_s << " s simulated with the holds)\n"
               << "  steps, max landing error                 " << w.robot_steps << ", "
               << w.max_landing_error_m * 1e3 << " mm / " << w.max_landing_yaw_error_rad * 180 / SimTK::Pi << " deg\n"
               << "  ZMP in support                           " << 100 * w.zmp_in_support_fraction << " %\n"
               << "same with a 10x smaller step (" << b.walk_period_s * 1e2 << " ms)\n"
-              << "  real-time factor                         " << wf.real_time_factor << "x\n"
+              << "  real-time factor                         " << wf.real_time_factor << "x" << vs(wf.real_time_factor) << "\n"
               << "  max landing error                        " << wf.max_landing_error_m * 1e3 << " mm / "
               << wf.max_landing_yaw_error_rad * 180 / SimTK::Pi << " deg\n"
               << "  ZMP in support                           " << 100 * wf.zmp_in_support_fraction << " %\n";
@@ -118,11 +144,11 @@ int runBench(const ModelOptions& o, double duration, double walk_duration, doubl
       return std::max(r.hand[0].peak_force_N, r.hand[1].peak_force_N);
     };
     std::cout << "coupled HW trial " << trial_duration << " s with the follower, control period and step " << b.walk_period_s * 1e3 << " ms\n"
-              << "  real-time factor                         " << t.real_time_factor << "x\n"
+              << "  real-time factor                         " << t.real_time_factor << "x" << vs(t.real_time_factor) << "\n"
               << "  peak wrist force, follower steps, lag    " << peak(t) << " N, " << t.follower.steps << ", "
               << t.follower.mean_lag_s << " s" << (t.follower.fell ? " (follower fell at " + std::to_string(*t.follower.fall_time_s) + " s)" : "") << "\n"
               << "same with a 10x smaller step (" << b.walk_period_s * 1e2 << " ms)\n"
-              << "  real-time factor                         " << tf.real_time_factor << "x\n"
+              << "  real-time factor                         " << tf.real_time_factor << "x" << vs(tf.real_time_factor) << "\n"
               << "  peak wrist force, follower steps, lag    " << peak(tf) << " N, " << tf.follower.steps << ", "
               << tf.follower.mean_lag_s << " s" << (tf.follower.fell ? " (follower fell at " + std::to_string(*tf.follower.fall_time_s) + " s)" : "") << "\n"
               << "  change of peak wrist force               " << 100 * relativeChange(peak(t), peak(tf)) << " %\n"

@@ -14,7 +14,8 @@ packages=(
   nlohmann-json3-dev    # JSON output
   libgtest-dev          # unit tests
   libbenchmark-dev      # micro-benchmarks
-  libmujoco-dev         # independent engine, tests only
+  libmujoco-dev         # independent engine: tests and duet bench's MuJoCo twin
+  libmujoco-samples     # MuJoCo's humanoid.xml, duet bench's calibration
   libqhull-dev          # headers that libmujoco-dev's CMake target names
   libtinyxml-dev libconsole-bridge-dev  # urdfdom's XML parser and logger, linked directly
   libpng-dev            # PNG frames (render)

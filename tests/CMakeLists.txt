@@ -32,6 +32,7 @@ endfunction()
 # Models, kinematics, sensors and the laws, each against an oracle.
 duet_test(test_model_facts LABEL unit)
 duet_test(test_builder_vs_mujoco LABEL unit LIBS mujoco::mujoco)
+duet_test(test_mujoco_twin LABEL sim LIBS duet_mujoco_twin)
 duet_test(test_kinematics LABEL unit)
 duet_test(test_sensors LABEL unit)
 duet_test(test_footsteps LABEL unit)

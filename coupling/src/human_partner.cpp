@@ -454,6 +454,22 @@ void HumanPartner::setCommands(SimTK::State& s, const Commands& c) {
 const std::vector<double>& HumanPartner::jointTorques() const { return impedance_->tau; }
 const std::vector<double>& HumanPartner::gravityTorques() const { return impedance_->tau_g; }
 
+std::vector<HumanPartner::JointImpedance> HumanPartner::jointImpedances() const {
+  std::vector<JointImpedance> out;
+  const double share = p_.follower.impedance.gravity_compensation;
+  for (const Impedance::Entry& e : impedance_->entries)
+    out.push_back(JointImpedance{e.body, e.k, e.d, e.d_step, impedance_->q_ref[e.joint],
+                                 share * impedance_->tau_g[e.joint], e.tau_max, e.partner, e.k_c, e.d_c});
+  return out;
+}
+
+std::vector<SimTK::MobilizedBodyIndex> HumanPartner::servoedJointBodies() const {
+  std::vector<SimTK::MobilizedBodyIndex> out;
+  for (std::size_t i = 0; i < joints_.size(); ++i)
+    if (human::isLegJoint(joints_[i])) out.push_back(joint_body_[i]);
+  return out;
+}
+
 std::vector<human::FollowerEvent> HumanPartner::takeEvents() {
   std::vector<human::FollowerEvent> e;
   e.swap(events_);

@@ -3,7 +3,9 @@
 #include "duet/experiments/config.h"
 
 #include <chrono>
+#include <cmath>
 
+#include "duet/robot/open_posture.h"
 #include "duet/robot/upper_body_task.h"
 
 namespace duet::experiments {
@@ -18,6 +20,29 @@ double timeMicroseconds(int repetitions, F&& f) {
 }
 
 }  // namespace
+
+std::unique_ptr<coupling::CoSimulation> makeCoupledHold(std::shared_ptr<const robot::RobotModel> model) {
+  const TrialParams t = defaultTrialParams();
+  coupling::SimulationParams p = t.sim;
+  p.partner = t.partner;
+  p.partner->seed = 1;
+  p.partner->pattern = coupling::followerBoxStep();
+  auto sim = std::make_unique<coupling::CoSimulation>(model, p);
+  sim->placeStanding(robot::solveOpenPosture(sim->robot(), t.posture, standingPosture()));
+  return sim;
+}
+
+TimedRun runHold(coupling::CoSimulation& sim, double duration_s) {
+  const long ticks = std::lround(duration_s / sim.params().control_period_s);
+  const double t0 = sim.time();
+  const auto start = std::chrono::steady_clock::now();
+  for (long k = 0; k < ticks; ++k) sim.advance();
+  TimedRun r;
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.simulated_s = sim.time() - t0;
+  r.real_time_factor = r.simulated_s / r.wall_s;
+  return r;
+}
 
 BenchResult runBench(std::shared_ptr<const robot::RobotModel> model, double duration_s,
                      double walk_s, double trial_s) {

@@ -44,6 +44,12 @@ class GroundContact : public SimTK::Force::Custom::Implementation {
   /// The 8 corners of box i in Ground (Position stage).
   std::vector<SimTK::Vec3> findBoxCornersInGround(const SimTK::State& s, int box) const;
   const GroundContactParams& params() const { return params_; }
+  /// Box i's body and its 8 corners in that body's frame (an independent engine's twin of the
+  /// scene puts its contact points there).
+  SimTK::MobilizedBodyIndex boxBody(int box) const { return boxes_[std::size_t(box)].body; }
+  const std::vector<SimTK::Vec3>& boxCornersOnBody(int box) const { return boxes_[std::size_t(box)].corners_B; }
+  /// Box i's contact law parameters.
+  const GroundContactParams& boxParams(int box) const { return boxes_[std::size_t(box)].params; }
 
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                  SimTK::Vector_<SimTK::Vec3>& particleForces,

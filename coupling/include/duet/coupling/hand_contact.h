@@ -56,6 +56,16 @@ class HandContact : public SimTK::Force::Custom::Implementation {
   void useStepDamping(const SimTK::State& s, double h);
   int numPairs() const { return int(pairs_.size()); }
 
+  /// One pair's geometry and the damping it applies (after useStepDamping).
+  struct Pair {
+    SimTK::MobilizedBodyIndex human, robot;
+    SimTK::Vec3 p_H;
+    SimTK::Transform X_RP;
+    double normal_damping = 0, tangential_damping = 0;  ///< N s/m, as applied (useStepDamping)
+  };
+  const Pair& getPair(int pair) const { return pairs_[std::size_t(pair)]; }
+  const HandContactParams& params() const { return p_; }
+
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                  SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
   SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
@@ -72,12 +82,6 @@ class HandContact : public SimTK::Force::Custom::Implementation {
   const std::vector<Anchor>& getAnchors(const SimTK::State& s) const;
 
  private:
-  struct Pair {
-    SimTK::MobilizedBodyIndex human, robot;
-    SimTK::Vec3 p_H;
-    SimTK::Transform X_RP;
-    double normal_damping = 0, tangential_damping = 0;  ///< N s/m, as applied (useStepDamping)
-  };
   /// The pair's force with state a; `next` gets the state it implies (untouched when the hands
   /// are apart).
   Reading calc(const SimTK::State& s, const Pair& pair, const Anchor& a, Anchor* next) const;

@@ -87,6 +87,20 @@ class HumanPartner {
   /// (0 for leg joints); and the gravity-compensation part of them.
   const std::vector<double>& jointTorques() const;
   const std::vector<double>& gravityTorques() const;
+  /// One trunk or arm joint's impedance as applied: tau = k (q_ref - q) - d_step u
+  /// + k_c (q_ref_c - q_c) - d_c u_c + tau_bias (the share of gravity compensation), clamped to
+  /// +-tau_max; d is the law's damping, d_step what the explicit step applies (useStepDamping).
+  struct JointImpedance {
+    SimTK::MobilizedBodyIndex body;
+    double k = 0, d = 0, d_step = 0, q_ref = 0, tau_bias = 0, tau_max = 0;
+    int coupled = -1;  ///< index into jointImpedances() of the coupled joint, or -1
+    double k_c = 0, d_c = 0;
+  };
+  std::vector<JointImpedance> jointImpedances() const;
+  /// The bodies of the position-servoed leg joints, and their servo gains.
+  std::vector<SimTK::MobilizedBodyIndex> servoedJointBodies() const;
+  const multibody::ServoParams& legServo() const { return p_.leg_servo; }
+  const HandContact& hands() const { return *hands_; }
   /// Events since the last call (decisions, commits, lift-offs, landings, reviews).
   std::vector<human::FollowerEvent> takeEvents();
   /// The trial's end at t (s): the events since the last takeEvents() and then the follower's

@@ -22,6 +22,19 @@ struct BenchResult {
   double walk_period_s = 0;         ///< the walk's and trial's: SimulationParams' default
 };
 
+/// The coupled standing hold `duet bench` times against its MuJoCo twin: the robot standing
+/// (standingPosture's legs, the arms in the trial's open posture), the follower placed in the
+/// open position holding its hands (the trial's partner parameters, seed 1), 2 ms step.
+std::unique_ptr<coupling::CoSimulation> makeCoupledHold(std::shared_ptr<const robot::RobotModel> model);
+
+/// A timed run of a simulation.
+struct TimedRun {
+  double simulated_s = 0, wall_s = 0, real_time_factor = 0;
+};
+/// Advances `sim` for duration_s with the commands it holds (no robot controller; the
+/// follower's controller ticks, as in every advance()).
+TimedRun runHold(coupling::CoSimulation& sim, double duration_s);
+
 /// `walk_s` <= 0 skips the walking figures, `trial_s` <= 0 the coupled trial's.
 BenchResult runBench(std::shared_ptr<const robot::RobotModel> model, double duration_s = 10.0,
                      double walk_s = 30.0, double trial_s = 30.0);
