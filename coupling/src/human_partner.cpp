@@ -53,27 +53,40 @@ class HumanPartner::Impedance : public SimTK::Force::Custom::Implementation {
     int partner = -1;    ///< index into entries of the coupled joint
     double k_c = 0, d_c = 0;
     double d_step = 0;   ///< d as applied for the integration step (useStepDamping)
+    int q = -1, u = -1;  ///< the joint's slots in the state's q and u (fixed from Model on)
   };
   Impedance(const SimTK::SimbodyMatterSubsystem& matter, int num_joints, double gravity_share)
       : q_ref(num_joints, 0.0), tau_g(num_joints, 0.0), tau(num_joints, 0.0), matter_(matter),
         gravity_share_(gravity_share) {}
-  std::vector<Entry> entries;
+  mutable std::vector<Entry> entries;  ///< mutable: slots() fills the state slots once
   std::vector<double> q_ref, tau_g;
   mutable std::vector<double> tau;
 
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<Vec3>&,
                  SimTK::Vector& mobility) const override {
+    // By the joints' q and u slots: each mobilizer lookup costs debug validation in Debian's
+    // Simbody, and this runs at every evaluation.
+    slots(s);
+    const double* q = s.getQ().getContiguousScalarData();
+    const double* u = s.getU().getContiguousScalarData();
     for (const Entry& e : entries) {
-      const auto& b = matter_.getMobilizedBody(e.body);
-      double t = e.k * (q_ref[e.joint] - b.getOneQ(s, 0)) - e.d_step * b.getOneU(s, 0) + gravity_share_ * tau_g[e.joint];
+      double t = e.k * (q_ref[e.joint] - q[e.q]) - e.d_step * u[e.u] + gravity_share_ * tau_g[e.joint];
       if (e.partner >= 0) {
         const Entry& c = entries[std::size_t(e.partner)];
-        const auto& bc = matter_.getMobilizedBody(c.body);
-        t += e.k_c * (q_ref[c.joint] - bc.getOneQ(s, 0)) - e.d_c * bc.getOneU(s, 0);
+        t += e.k_c * (q_ref[c.joint] - q[c.q]) - e.d_c * u[c.u];
       }
       t = std::clamp(t, -e.tau_max, e.tau_max);
       tau[e.joint] = t;
-      b.applyOneMobilityForce(s, 0, t, mobility);
+      mobility[e.u] += t;
+    }
+  }
+  /// Fills each entry's q and u slots on first use (they are fixed once the Model stage is).
+  void slots(const SimTK::State& s) const {
+    if (entries.empty() || entries.front().q >= 0) return;
+    for (Entry& e : entries) {
+      const auto& b = matter_.getMobilizedBody(e.body);
+      e.q = b.getFirstQIndex(s);
+      e.u = b.getFirstUIndex(s);
     }
   }
   SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
@@ -228,8 +241,11 @@ SimTK::Transform HumanPartner::findSegmentTransform(const SimTK::State& s, const
 }
 
 Eigen::VectorXd HumanPartner::getJointPositions(const SimTK::State& s) const {
+  if (joint_q_.empty())  // q slots are fixed from the Model stage on
+    for (SimTK::MobilizedBodyIndex b : joint_body_) joint_q_.push_back(matter_.getMobilizedBody(b).getFirstQIndex(s));
   Eigen::VectorXd q(joints_.size());
-  for (std::size_t i = 0; i < joints_.size(); ++i) q[int(i)] = matter_.getMobilizedBody(joint_body_[i]).getOneQ(s, 0);
+  const double* q_s = s.getQ().getContiguousScalarData();
+  for (std::size_t i = 0; i < joints_.size(); ++i) q[int(i)] = q_s[joint_q_[i]];
   return q;
 }
 
@@ -379,16 +395,20 @@ void HumanPartner::updateGravityCompensation(const SimTK::State& s) {
   if (F.size() != matter_.getNumBodies()) F.resize(matter_.getNumBodies());
   F.setToZero();
   const Vec3 g(0, 0, -kGravity);
-  for (SimTK::MobilizedBodyIndex b : bodies_) {
-    const auto& body = matter_.getMobilizedBody(b);
-    const SimTK::MassProperties& mp = body.getBodyMassProperties(s);
-    const Vec3 r = body.getBodyRotation(s) * mp.getMassCenter();
-    F[b] = SimTK::SpatialVec(r % (mp.getMass() * g), mp.getMass() * g);
+  if (body_mass_.empty())  // mass properties are fixed from the Instance stage on
+    for (SimTK::MobilizedBodyIndex b : bodies_) {
+      const auto& body = matter_.getMobilizedBody(b);
+      const SimTK::MassProperties& mp = body.getBodyMassProperties(s);
+      body_mass_.push_back(BodyMass{b, &body, mp.getMass(), mp.getMassCenter()});
+    }
+  for (const BodyMass& b : body_mass_) {
+    const Vec3 r = b.body->getBodyRotation(s) * b.p_BC;
+    F[b.index] = SimTK::SpatialVec(r % (b.m * g), b.m * g);
   }
   SimTK::Vector& f = gravity_generalized_;
   matter_.multiplyBySystemJacobianTranspose(s, F, f);
-  for (const Impedance::Entry& e : impedance_->entries)
-    impedance_->tau_g[e.joint] = -f[matter_.getMobilizedBody(e.body).getFirstUIndex(s)];
+  impedance_->slots(s);
+  for (const Impedance::Entry& e : impedance_->entries) impedance_->tau_g[e.joint] = -f[e.u];
 }
 
 std::array<HandContact::Reading, 2> HumanPartner::calcHandReadings(const SimTK::State& s) const {

@@ -192,7 +192,8 @@ void CoSimulation::integrate(const SimTK::Vector& udot) {
   // before the state is touched, and time first, so the cache is invalidated once.
   const double h = integrationStep();
   const int nu = udot.size();
-  SimTK::Vector u_next(nu);
+  if (u_next_.size() != nu) u_next_.resize(nu);  // kept: no allocation per step
+  SimTK::Vector& u_next = u_next_;
   double* u = u_next.updContiguousScalarData();
   const double* u_now = state_.getU().getContiguousScalarData();
   const double* udot_data = udot.getContiguousScalarData();

@@ -1,6 +1,8 @@
 #include "duet/robot/upper_body_task.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "duet/input_error.h"
 #include "duet/multibody/eigen_simtk.h"
@@ -11,13 +13,16 @@ namespace {
 
 using multibody::toEigen;
 
-/// Whether `joint_body`'s mobilizer lies on the path from `body` to Ground.
-bool isAncestor(const SimTK::SimbodyMatterSubsystem& matter, SimTK::MobilizedBodyIndex joint_body,
-                SimTK::MobilizedBodyIndex body) {
+/// The bodies on the path from `body` to Ground (`body` first, Ground left out): the joints
+/// whose mobilizers move `body`. One walk per hand instead of one per joint (each step is a
+/// mobilizer lookup with debug validation in Debian's Simbody).
+std::vector<SimTK::MobilizedBodyIndex> pathToGround(const SimTK::SimbodyMatterSubsystem& matter,
+                                                    SimTK::MobilizedBodyIndex body) {
+  std::vector<SimTK::MobilizedBodyIndex> path;
   for (SimTK::MobilizedBodyIndex b = body; b != 0;
        b = matter.getMobilizedBody(b).getParentMobilizedBody().getMobilizedBodyIndex())
-    if (b == joint_body) return true;
-  return false;
+    path.push_back(b);
+  return path;
 }
 
 /// The hands' current poses and the current joint positions: targets that ask for no motion.
@@ -61,11 +66,12 @@ HandKinematics calcHandKinematics(const Robot& robot, const SimTK::State& s, int
   const SimTK::Vector& u = s.getU();
   const Eigen::Vector3d p_H(X_GH.p()[0], X_GH.p()[1], X_GH.p()[2]);
   Eigen::Matrix<double, kUpperBodyJoints, 1> qdot;
+  const std::vector<SimTK::MobilizedBodyIndex> path = pathToGround(matter, palm.body);
   for (int c = 0; c < kUpperBodyJoints; ++c) {
     const JointMobilizer& j = robot.built().joint(names[c]);
     const SimTK::MobilizedBody& mobod = matter.getMobilizedBody(j.body);
     qdot[c] = u[mobod.getFirstUIndex(s)];
-    if (!isAncestor(matter, j.body, palm.body)) continue;
+    if (std::find(path.begin(), path.end(), j.body) == path.end()) continue;
     const SimTK::Transform X_GM = mobod.getBodyTransform(s) * mobod.getOutboardFrame(s);
     const Eigen::Vector3d a(X_GM.z()[0], X_GM.z()[1], X_GM.z()[2]);
     const Eigen::Vector3d p_j(X_GM.p()[0], X_GM.p()[1], X_GM.p()[2]);

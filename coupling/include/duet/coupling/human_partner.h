@@ -151,6 +151,14 @@ class HumanPartner {
   std::unique_ptr<human::Follower> follower_;
   std::vector<human::FollowerEvent> events_;
   SimTK::Vector_<SimTK::SpatialVec> gravity_forces_;  ///< scratch for updateGravityCompensation
+  struct BodyMass {  ///< a follower body's handle and mass properties, read once
+    SimTK::MobilizedBodyIndex index;
+    const SimTK::MobilizedBody* body;
+    double m;
+    SimTK::Vec3 p_BC;
+  };
+  std::vector<BodyMass> body_mass_;           ///< filled on first use
+  mutable std::vector<int> joint_q_;          ///< joints' q slots, follower order; on first use
   SimTK::Vector gravity_generalized_;
 };
 

@@ -96,7 +96,7 @@ class CoSimulation {
   std::vector<int> free_quaternions_;    ///< first q of each Free mobilizer (w, x, y, z)
   int sole_box_[2] = {-1, -1};
   SimTK::State state_;
-  SimTK::Vector udot_, qdot_;
+  SimTK::Vector udot_, qdot_, u_next_;
   SimTK::Vector_<SimTK::SpatialVec> A_GB_;
   HeldCommands held_;
 };
