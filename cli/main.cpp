@@ -6,6 +6,7 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -93,18 +94,23 @@ int runBench(const ModelOptions& o, double duration, double walk_duration, doubl
   std::cout << "CPU " << duet::mujoco_twin::cpuModel() << ", one core\n";
   try {
     const auto h = duet::mujoco_twin::runHumanoid(duration);
-    humanoid_rtf = h.real_time_factor;
+    humanoid_rtf = h.cpu_real_time_factor;
     std::cout << "MuJoCo humanoid (" << h.dofs << " dofs, " << h.step_s * 1e3 << " ms step) " << h.simulated_s
-              << " s  " << h.real_time_factor << "x real time\n";
+              << " s  " << h.real_time_factor << "x real time (CPU time: " << h.cpu_real_time_factor << "x)\n";
   } catch (const std::exception& e) {
     std::cout << "MuJoCo humanoid: " << e.what() << "\n";
   }
-  auto vs = [&](double rtf) { return " (" + std::to_string(rtf / humanoid_rtf) + " x MuJoCo humanoid)"; };
+  // Ratios on CPU time: one core's work, whatever else the host runs (wall-clock varies with it).
+  auto vs = [&](double cpu_rtf) {
+    std::ostringstream o;
+    o << " (CPU time: " << cpu_rtf << "x, " << cpu_rtf / humanoid_rtf << " x MuJoCo humanoid)";
+    return o.str();
+  };
   std::cout << "coupled standing hold " << hold.simulated_s << " s, robot + follower (" << twin.dofs
             << " dofs), step " << twin.step_s * 1e3 << " ms\n"
-            << "  duet real-time factor                    " << hold.real_time_factor << "x" << vs(hold.real_time_factor) << "\n"
-            << "  MuJoCo twin real-time factor             " << twin.real_time_factor << "x" << vs(twin.real_time_factor) << "\n"
-            << "  duet / MuJoCo twin                       " << hold.real_time_factor / twin.real_time_factor << "\n";
+            << "  duet real-time factor                    " << hold.real_time_factor << "x" << vs(hold.cpu_real_time_factor) << "\n"
+            << "  MuJoCo twin real-time factor             " << twin.real_time_factor << "x" << vs(twin.cpu_real_time_factor) << "\n"
+            << "  duet / MuJoCo twin (CPU time)            " << hold.cpu_real_time_factor / twin.cpu_real_time_factor << "\n";
   hold_sim.reset();
   const auto b = duet::experiments::runBench(model, duration, walk_duration, trial_duration);
   const auto& s = b.standing;
@@ -113,11 +119,11 @@ int runBench(const ModelOptions& o, double duration, double walk_duration, doubl
             << "sensor read (encoders, IMU, 4 F/T)         " << b.sensor_read_us << " us\n"
             << "upper-body controller tick (2 hands, 16 j) " << b.upper_body_tick_us << " us\n"
             << "standing " << s.duration_s << " s, control period and step " << b.standing_period_s * 1e3 << " ms\n"
-            << "  real-time factor                         " << s.real_time_factor << "x" << vs(s.real_time_factor) << "\n"
+            << "  real-time factor                         " << s.real_time_factor << "x" << vs(b.standing_cpu_rtf) << "\n"
             << "  base drift                               " << s.base_drift_m * 1e3 << " mm\n"
             << "  ankle Fz sum / weight                    " << s.ankle_fz_sum_N / (s.mass_kg * duet::kGravity) << "\n"
             << "same with a 10x smaller step (" << b.standing_period_s * 1e2 << " ms)\n"
-            << "  real-time factor                         " << f.real_time_factor << "x" << vs(f.real_time_factor) << "\n"
+            << "  real-time factor                         " << f.real_time_factor << "x" << vs(b.standing_fine_cpu_rtf) << "\n"
             << "  base drift                               " << f.base_drift_m * 1e3 << " mm\n"
             << "  change of ankle Fz sum                   " << 100 * relativeChange(s.ankle_fz_sum_N, f.ankle_fz_sum_N) << " %\n"
             << "  change of base end position              " << (s.base_end_m - f.base_end_m).norm() * 1e3 << " mm\n"
@@ -126,13 +132,13 @@ int runBench(const ModelOptions& o, double duration, double walk_duration, doubl
     const auto& w = b.walk;
     const auto& wf = b.walk_fine;
     std::cout << "box step " << walk_duration << " s, robot alone, control period and step " << b.walk_period_s * 1e3 << " ms\n"
-              << "  real-time factor                         " << w.real_time_factor << "x" << vs(w.real_time_factor) << " ("
+              << "  real-time factor                         " << w.real_time_factor << "x" << vs(b.walk_cpu_rtf) << " ("
               << w.duration_s << " s simulated with the holds)\n"
               << "  steps, max landing error                 " << w.robot_steps << ", "
               << w.max_landing_error_m * 1e3 << " mm / " << w.max_landing_yaw_error_rad * 180 / SimTK::Pi << " deg\n"
               << "  ZMP in support                           " << 100 * w.zmp_in_support_fraction << " %\n"
               << "same with a 10x smaller step (" << b.walk_period_s * 1e2 << " ms)\n"
-              << "  real-time factor                         " << wf.real_time_factor << "x" << vs(wf.real_time_factor) << "\n"
+              << "  real-time factor                         " << wf.real_time_factor << "x" << vs(b.walk_fine_cpu_rtf) << "\n"
               << "  max landing error                        " << wf.max_landing_error_m * 1e3 << " mm / "
               << wf.max_landing_yaw_error_rad * 180 / SimTK::Pi << " deg\n"
               << "  ZMP in support                           " << 100 * wf.zmp_in_support_fraction << " %\n";
@@ -144,11 +150,11 @@ int runBench(const ModelOptions& o, double duration, double walk_duration, doubl
       return std::max(r.hand[0].peak_force_N, r.hand[1].peak_force_N);
     };
     std::cout << "coupled HW trial " << trial_duration << " s with the follower, control period and step " << b.walk_period_s * 1e3 << " ms\n"
-              << "  real-time factor                         " << t.real_time_factor << "x" << vs(t.real_time_factor) << "\n"
+              << "  real-time factor                         " << t.real_time_factor << "x" << vs(b.trial_cpu_rtf) << "\n"
               << "  peak wrist force, follower steps, lag    " << peak(t) << " N, " << t.follower.steps << ", "
               << t.follower.mean_lag_s << " s" << (t.follower.fell ? " (follower fell at " + std::to_string(*t.follower.fall_time_s) + " s)" : "") << "\n"
               << "same with a 10x smaller step (" << b.walk_period_s * 1e2 << " ms)\n"
-              << "  real-time factor                         " << tf.real_time_factor << "x" << vs(tf.real_time_factor) << "\n"
+              << "  real-time factor                         " << tf.real_time_factor << "x" << vs(b.trial_fine_cpu_rtf) << "\n"
               << "  peak wrist force, follower steps, lag    " << peak(tf) << " N, " << tf.follower.steps << ", "
               << tf.follower.mean_lag_s << " s" << (tf.follower.fell ? " (follower fell at " + std::to_string(*tf.follower.fall_time_s) + " s)" : "") << "\n"
               << "  change of peak wrist force               " << 100 * relativeChange(peak(t), peak(tf)) << " %\n"

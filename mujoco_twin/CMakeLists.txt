@@ -11,6 +11,6 @@ endif()
 
 add_library(duet_mujoco_twin src/mjcf_writer.cpp src/twin.cpp)
 target_include_directories(duet_mujoco_twin PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(duet_mujoco_twin PUBLIC duet_coupling PRIVATE mujoco::mujoco)
+target_link_libraries(duet_mujoco_twin PUBLIC duet_experiments PRIVATE mujoco::mujoco)
 target_compile_definitions(duet_mujoco_twin PRIVATE DUET_MUJOCO_HUMANOID="${DUET_MUJOCO_HUMANOID}")
 duet_warnings(duet_mujoco_twin)

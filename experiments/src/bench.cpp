@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 
 #include "duet/robot/open_posture.h"
 #include "duet/robot/upper_body_task.h"
@@ -32,15 +33,23 @@ std::unique_ptr<coupling::CoSimulation> makeCoupledHold(std::shared_ptr<const ro
   return sim;
 }
 
+double processCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
 TimedRun runHold(coupling::CoSimulation& sim, double duration_s) {
   const long ticks = std::lround(duration_s / sim.params().control_period_s);
-  const double t0 = sim.time();
+  const double t0 = sim.time(), cpu0 = processCpuSeconds();
   const auto start = std::chrono::steady_clock::now();
   for (long k = 0; k < ticks; ++k) sim.advance();
   TimedRun r;
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.cpu_s = processCpuSeconds() - cpu0;
   r.simulated_s = sim.time() - t0;
   r.real_time_factor = r.simulated_s / r.wall_s;
+  r.cpu_real_time_factor = r.simulated_s / r.cpu_s;
   return r;
 }
 
@@ -78,24 +87,39 @@ BenchResult runBench(std::shared_ptr<const robot::RobotModel> model, double dura
   p.duration_s = duration_s;
   p.sim.control_period_s = b.standing_period_s;
   b.walk_period_s = coupling::SimulationParams().control_period_s;
+  // Each run's real-time factor on CPU time too: simulated time over the run's CPU seconds
+  // (setup included, as in the runs' own wall-clock figures).
+  auto cpuRtf = [](double simulated_s, double cpu0) { return simulated_s / (processCpuSeconds() - cpu0); };
+  double cpu0 = processCpuSeconds();
   b.standing = runStanding(model, p);
+  b.standing_cpu_rtf = cpuRtf(b.standing.duration_s, cpu0);
   p.sim.substeps = 10;
+  cpu0 = processCpuSeconds();
   b.standing_fine = runStanding(model, p);
+  b.standing_fine_cpu_rtf = cpuRtf(b.standing_fine.duration_s, cpu0);
   if (walk_s > 0) {
     TrialParams w;
     w.duration_s = walk_s;
+    cpu0 = processCpuSeconds();
     b.walk = runTrial(model, w);
+    b.walk_cpu_rtf = cpuRtf(b.walk.duration_s, cpu0);
     w.sim.substeps = 10;
+    cpu0 = processCpuSeconds();
     b.walk_fine = runTrial(model, w);
+    b.walk_fine_cpu_rtf = cpuRtf(b.walk_fine.duration_s, cpu0);
   }
   if (trial_s > 0) {
     TrialParams t = defaultTrialParams();
     t.leading->signals = robot::SignalSet::parse("HW");
     t.with_partner = true;
     t.duration_s = trial_s;
+    cpu0 = processCpuSeconds();
     b.trial = runTrial(model, t);
+    b.trial_cpu_rtf = cpuRtf(b.trial.duration_s, cpu0);
     t.sim.substeps = 10;
+    cpu0 = processCpuSeconds();
     b.trial_fine = runTrial(model, t);
+    b.trial_fine_cpu_rtf = cpuRtf(b.trial_fine.duration_s, cpu0);
   }
   return b;
 }

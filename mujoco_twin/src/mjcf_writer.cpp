@@ -49,8 +49,8 @@ class Writer {
     const double h = o_.step_s;
     out_ << "<mujoco model=\"duet_twin\">\n"
          << "  <compiler inertiafromgeom=\"false\" balanceinertia=\"true\"/>\n"
-         // Implicit in velocity: the servos' kv and the impedance's damping (twin.h).
-         << "  <option timestep=\"" << num(h) << "\" integrator=\"implicit\" gravity=\"0 0 " << num(-kGravity)
+         // MuJoCo's Euler: semi-implicit, joint damping implicit (twin.h).
+         << "  <option timestep=\"" << num(h) << "\" integrator=\"Euler\" gravity=\"0 0 " << num(-kGravity)
          << "\"/>\n"
          // Friction as duet's ground contact (mu 0.8); MuJoCo's stiffest safe contact reference
          // at this step: time constant 2h (the refsafe bound), damping ratio 1.

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "duet/experiments/bench.h"
 #include "mjcf_writer.h"
 
 namespace duet::mujoco_twin {
@@ -31,13 +32,15 @@ struct Twin::Coupled {
 
 namespace {
 
-/// A servoed joint's armature (rotor inertia), as a share of its load inertia. MuJoCo 2.2's
-/// implicit integrator solves the contacts with M alone and only then treats kv implicitly; a
-/// stiff servo on a light foot or hand then makes the bodies hop (measured on the coupled hold:
-/// armature 1e-4 I hops off the floor within 2 s, 1e-3 I rings with the contact forces 50% off
-/// the weight, 1e-2 I settles within 1 s to the weight to 1e-4). 1% of the load leaves the
-/// servo's bandwidth on that load at w / sqrt(1.01), 0.5% below duet's.
-constexpr double kArmatureShare = 0.01;
+/// A servoed joint's armature (rotor inertia) a = 1.25 zeta w h I, with I its load inertia.
+/// MuJoCo's Euler step (its default and its fastest) applies the servo's kv = 2 zeta w I
+/// explicitly, which is stable while h kv / a < 2, i.e. a > zeta w h I (0.12 I at w = 60 rad/s,
+/// h = 2 ms); 1.25 is the margin. MuJoCo's implicit integrator, which takes kv implicitly, still
+/// needed an armature (measured on the coupled hold: 1e-4 I hops off the floor within 2 s, 1e-2 I
+/// stands) because it solves the contacts with M alone, and ran 5x slower (6.6x against 32.7x
+/// real time on CPU time, both standing with the contact forces at the weight). The servo's
+/// bandwidth on its load becomes w / sqrt(1.15) at the defaults, 7% below duet's.
+constexpr double kArmatureMargin = 1.25;
 
 mjModel* compile(const std::string& xml) {
   auto vfs = std::make_unique<mjVFS>();  // ~2 MB of fixed arrays in MuJoCo 2.2
@@ -131,7 +134,7 @@ Twin::Twin(const coupling::CoSimulation& sim, TwinOptions o) : o_(o) {
     m_->actuator_biasprm[a * mjNBIAS + 1] = -kp;
     m_->actuator_biasprm[a * mjNBIAS + 2] = -kv;
     d_->ctrl[a] = d_->qpos[m_->jnt_qposadr[j]];
-    m_->dof_armature[m_->jnt_dofadr[j]] = kArmatureShare * I;
+    m_->dof_armature[m_->jnt_dofadr[j]] = kArmatureMargin * sv.gains.damping_ratio * w * o_.step_s * I;
   }
   bias_.assign(std::size_t(m_->nv), 0.0);
   if (const coupling::HumanPartner* partner = sim.partner()) {
@@ -239,11 +242,14 @@ HoldRun timeRun(double duration_s, double step_s, int dofs, Step&& step) {
   r.dofs = dofs;
   r.step_s = step_s;
   const long n = std::lround(duration_s / step_s);
+  const double cpu0 = experiments::processCpuSeconds();
   const auto start = std::chrono::steady_clock::now();
   for (long k = 0; k < n; ++k) step();
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.cpu_s = experiments::processCpuSeconds() - cpu0;
   r.simulated_s = double(n) * step_s;
   r.real_time_factor = r.simulated_s / r.wall_s;
+  r.cpu_real_time_factor = r.simulated_s / r.cpu_s;
   return r;
 }
 

@@ -18,6 +18,10 @@ struct BenchResult {
   TrialResult walk_fine;             ///< the same with a 10x smaller integration step
   TrialResult trial;                 ///< a coupled HW trial with the follower
   TrialResult trial_fine;            ///< the same with a 10x smaller integration step
+  /// Real-time factors on the process's CPU time (processCpuSeconds), in the order above:
+  /// what one core gives, whatever else the host runs (wall-clock ones vary with its load).
+  double standing_cpu_rtf = 0, standing_fine_cpu_rtf = 0, walk_cpu_rtf = 0, walk_fine_cpu_rtf = 0,
+         trial_cpu_rtf = 0, trial_fine_cpu_rtf = 0;
   double standing_period_s = 1e-3;  ///< standing's control period and step, s
   double walk_period_s = 0;         ///< the walk's and trial's: SimulationParams' default
 };
@@ -27,9 +31,13 @@ struct BenchResult {
 /// open position holding its hands (the trial's partner parameters, seed 1), 2 ms step.
 std::unique_ptr<coupling::CoSimulation> makeCoupledHold(std::shared_ptr<const robot::RobotModel> model);
 
+/// CPU time of this process (all its threads; duet's runs use one), s.
+double processCpuSeconds();
+
 /// A timed run of a simulation.
 struct TimedRun {
   double simulated_s = 0, wall_s = 0, real_time_factor = 0;
+  double cpu_s = 0, cpu_real_time_factor = 0;  ///< on processCpuSeconds()
 };
 /// Advances `sim` for duration_s with the commands it holds (no robot controller; the
 /// follower's controller ticks, as in every advance()).

@@ -11,12 +11,12 @@
 //    udot = w^2 (q_c - q) + 2 zeta w (qdot_c - u), multibody/joint_servo.h) -> position actuators
 //    kp = w^2 I, kv = 2 zeta w I, with I the joint's load: the whole subject's inertia about the
 //    joint axis at the start pose (the largest inertia the joint can carry, its feet on the
-//    floor), so the servo's bandwidth on that load is duet's w; plus an armature of 1% of I
-//    (twin.cpp says why). MuJoCo's implicit integrator treats kv implicitly, which keeps the
-//    stiff servo on light links stable at 2 ms.
+//    floor), so the servo's bandwidth on that load is duet's w; plus an armature of
+//    1.25 zeta w h I (0.15 I), which keeps MuJoCo's explicit kv stable on light feet and hands
+//    at 2 ms (twin.cpp says why).
 //  - The follower's trunk and arm impedance -> joint stiffness k about springref q_ref and
-//    damping d (the law's d: the implicit integrator is the backward Euler duet's d_step
-//    stands for); the shoulder-elbow coupling and the gravity-compensation torque (held at the
+//    damping d (the law's d: MuJoCo's Euler step treats joint damping implicitly, the backward
+//    Euler duet's d_step stands for); the shoulder-elbow coupling and the gravity-compensation torque (held at the
 //    start's value) as applied generalized forces.
 //  - Ground contact boxes -> a small sphere at each of duet's contact corners (the same
 //    points) against a plane, friction as duet's; MuJoCo's soft contact with the stiffest
@@ -84,6 +84,8 @@ class Twin {
 /// One timed run.
 struct HoldRun {
   double simulated_s = 0, wall_s = 0, real_time_factor = 0;
+  /// The same on the process's CPU time: what one core gives, whatever else the host runs.
+  double cpu_s = 0, cpu_real_time_factor = 0;
   int dofs = 0;
   double step_s = 0;
 };
