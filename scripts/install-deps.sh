@@ -15,7 +15,8 @@ packages=(
   libssl-dev            # SHA-256 of the model file in summary.json (OpenSSL EVP)
   libgtest-dev          # unit tests
   libbenchmark-dev      # micro-benchmarks
-  libmujoco-dev         # independent engine, tests only
+  libmujoco-dev         # independent engine: tests and duet bench's MuJoCo twin
+  libmujoco-samples     # MuJoCo's humanoid.xml, duet bench's calibration
   libqhull-dev          # headers that libmujoco-dev's CMake target names
   libtinyxml-dev libconsole-bridge-dev  # urdfdom's XML parser and logger, linked directly
   libpng-dev            # PNG frames (render)
