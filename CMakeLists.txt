@@ -10,6 +10,8 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(DUET_BUILD_TESTS "Build duet's tests" ON)
+# -DDUET_SANITIZE=address,undefined and -DDUET_FUZZ=ON (docs/reliability.md).
+include(cmake/DuetHardening.cmake)
 
 include(GNUInstallDirs)
 set(DUET_MODEL_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/duet/models)
@@ -52,6 +54,9 @@ if(DUET_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
   add_subdirectory(python)  # the study's analyses (pytest, ctest label python)
+endif()
+if(DUET_FUZZ)
+  add_subdirectory(tests/fuzz)  # libFuzzer harnesses (scripts/fuzz.sh)
 endif()
 
 # ---- install: libraries, headers, CLI, models and a CMake package ----

@@ -1,7 +1,5 @@
 // duet walk: the robot alone loops the box step (or a footstep file), with optional external
 // forces and upper-body sweeps; writes a trial folder.
-#include <yaml-cpp/yaml.h>
-
 #include <iostream>
 #include <memory>
 #include <string>
@@ -11,6 +9,7 @@
 #include "model_options.h"
 #include "progress.h"
 #include "trial_options.h"
+#include "duet/experiments/config.h"
 #include "duet/experiments/trial.h"
 #include "duet/experiments/trial_folder.h"
 #include "duet/input_error.h"
@@ -34,47 +33,6 @@ struct WalkOptions {
   double torso_yaw_amplitude = 0, elbow_amplitude = 0;
 };
 
-std::vector<robot::StepCommand> readFootsteps(const std::string& path) {
-  YAML::Node doc;
-  try {
-    doc = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError(path + ": cannot open file");
-  } catch (const YAML::Exception& e) {
-    throw InputError(path + ": " + e.what());
-  }
-  if (!doc.IsSequence()) throw InputError(path + ": expected a list of steps");
-  std::vector<robot::StepCommand> steps;
-  for (std::size_t i = 0; i < doc.size(); ++i) {
-    const YAML::Node& n = doc[i];
-    const std::string where = path + ": step " + std::to_string(i + 1);
-    robot::StepCommand c;
-    try {
-      for (const auto& kv : n) {
-        const std::string key = kv.first.as<std::string>();
-        if (key == "foot") {
-          const std::string foot = kv.second.as<std::string>();
-          if (foot != "left" && foot != "right")
-            throw InputError(where + ": foot '" + foot + "' is not left or right");
-          c.foot = foot == "left" ? robot::Foot::Left : robot::Foot::Right;
-        } else if (key == "dx") {
-          c.dx = kv.second.as<double>();
-        } else if (key == "dy") {
-          c.dy = kv.second.as<double>();
-        } else if (key == "dyaw") {
-          c.dyaw = kv.second.as<double>();
-        } else {
-          throw InputError(where + ": unknown key '" + key + "'");
-        }
-      }
-    } catch (const YAML::Exception& e) {
-      throw InputError(where + ": " + e.what());
-    }
-    steps.push_back(c);
-  }
-  return steps;
-}
-
 int runWalkCommand(const ModelOptions& o, const WalkOptions& w) {
   if (w.out.empty()) throw InputError("--out: an output directory is required");
   experiments::requireWritableOutput(w.out);
@@ -87,7 +45,7 @@ int runWalkCommand(const ModelOptions& o, const WalkOptions& w) {
   if (w.stabilizer != "on" && w.stabilizer != "off")
     throw InputError("--stabilizer: '" + w.stabilizer + "' is not on or off");
   p.walking.stabilizer.enabled = w.stabilizer == "on";
-  if (!w.footsteps.empty()) p.footsteps = readFootsteps(w.footsteps);
+  if (!w.footsteps.empty()) p.footsteps = experiments::readFootstepFile(w.footsteps);
   if (!w.hand_force.empty()) {
     if (w.hand_force.size() != 3) throw InputError("--hand-force: expected FX,FY,FZ");
     for (const char* hand : robot::ReemcNames::hand)

@@ -282,6 +282,9 @@ int runGiven(const duet::cli::CommandList& commands) {
   } catch (const duet::InputError& e) {
     std::cerr << "duet: " << e.what() << "\n";
     return 2;
+  } catch (const duet::coupling::SimulationDiverged& e) {  // a run that failed, not a bug of duet's
+    std::cerr << "duet: " << e.what() << "\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "duet: internal error: " << e.what() << "\n";
     return 1;

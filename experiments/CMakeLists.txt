@@ -14,6 +14,7 @@ add_library(duet_experiments
   src/config.cpp
   src/config_keys.cpp
   src/config_listing.cpp
+  src/config_footsteps.cpp
   src/metrics.cpp
   src/metrics_channels.cpp
   src/metrics_comfort.cpp

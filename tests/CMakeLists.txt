@@ -68,6 +68,8 @@ duet_test(test_sweep LABEL cli CLI)
 duet_test(test_protocol LABEL cli CLI)
 duet_test(test_plot LABEL cli CLI)
 duet_test(test_render_cli LABEL cli CLI LIBS PkgConfig::DUET_TEST_LIBPNG nlohmann_json::nlohmann_json)
+# Injected faults: a diverging simulation in a trial and in a sweep (docs/reliability.md).
+duet_test(test_faults LABEL cli CLI)
 
 # A downstream project finds the installed package and links against it.
 add_test(NAME install_and_consume

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "duet/experiments/config.h"
+#include "duet/experiments/sweep.h"
 #include "duet/input_error.h"
 #include "duet/multibody/builder.h"
 #include "duet/robot/robot.h"
@@ -252,6 +253,167 @@ TEST(ConfigCli, MarkdownIsDocsConfigurationMd) {
   ASSERT_EQ(run.code, 0) << run.err;
   EXPECT_EQ(run.out, readText(std::string(DUET_TEST_DATA) + "/../../docs/configuration.md"));
   expectCliRejects(runCli({"config", "--json", "--yaml"}), {"--json", "--yaml"});
+}
+
+// ---- text readers: the footstep list, the configuration file, the grid and shard specs, and
+// the files a sweep reads back (sweep.json, a point's metrics.json). Each kind is one row
+// (docs/reliability.md counts them); the fuzz harnesses (tests/fuzz/) run the same readers.
+
+struct BadText {
+  std::string test_name;
+  std::string text;                  ///< the file's content, or the spec
+  std::vector<std::string> needles;  ///< what the message must name besides the file
+};
+
+void PrintTo(const BadText& b, std::ostream* os) { *os << b.test_name; }
+
+/// `text` written to a file in `dir`; its path.
+std::string writeText(const TempDir& dir, const std::string& name, const std::string& text) {
+  const std::string path = (dir.path() / name).string();
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+class BadFootstepFile : public testing::TestWithParam<BadText> {};
+
+TEST_P(BadFootstepFile, ReaderThrowsOneLineInputError) {
+  TempDir dir;
+  const std::string path = writeText(dir, "steps.yaml", GetParam().text);
+  std::vector<std::string> needles = GetParam().needles;
+  needles.push_back(path);
+  expectOneLineNaming(inputErrorOf([&] { duet::experiments::readFootstepFile(path); }), needles);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BadInput, BadFootstepFile,
+    testing::Values(BadText{"NotAList", "foot: left\n", {"expected a list of steps"}},
+                    BadText{"StepNotAMap", "- {foot: left}\n- [1, 2]\n", {"step 2", "expected a map"}},
+                    BadText{"StepIsAWord", "- left\n", {"step 1", "expected a map"}},
+                    BadText{"NanDx", "- {foot: left, dx: .nan}\n", {"step 1", "dx", "not a finite number"}},
+                    BadText{"InfiniteDyaw", "- {foot: right, dyaw: -.inf}\n", {"step 1", "dyaw", "finite"}},
+                    BadText{"WordForDy", "- {dy: far}\n", {"step 1"}},
+                    BadText{"UnknownKey", "- {foot: left, dz: 0.1}\n", {"step 1", "unknown key 'dz'"}},
+                    BadText{"UnknownFoot", "- {foot: middle}\n", {"step 1", "foot 'middle'"}},
+                    BadText{"ListAsKey", "- {[a]: 1}\n", {"step 1"}},
+                    BadText{"UnclosedFlowMap", "- {foot: left\n", {"steps.yaml"}}),
+    [](const testing::TestParamInfo<BadText>& info) { return info.param.test_name; });
+
+TEST(BadInput, WalkFootstepFileWithNanIsRejectedBeforeAnySimulation) {
+  TempDir dir;
+  const std::string path = writeText(dir, "steps.yaml", "- {foot: left, dx: .nan}\n");
+  const std::string out = (dir.path() / "walk").string();
+  expectCliRejects(runCli({"walk", "--footsteps", path, "--out", out}), {path, "step 1", "dx"});
+  EXPECT_FALSE(fs::exists(out));
+}
+
+class BadConfigFile : public testing::TestWithParam<BadText> {};
+
+TEST_P(BadConfigFile, ReaderThrowsOneLineInputError) {
+  TempDir dir;
+  const std::string path = writeText(dir, "config.yaml", GetParam().text);
+  std::vector<std::string> needles = GetParam().needles;
+  needles.push_back(path);
+  expectOneLineNaming(inputErrorOf([&] { duet::experiments::buildTrialParams("HW", path, {}); }), needles);
+}
+
+/// YAML whose aliases repeat a map 10^7 times (7 levels of 10): flattened, it would hang.
+std::string aliasBomb() {
+  std::string y = "a0: &a0 {x: 1}\n";
+  for (int level = 1; level <= 7; ++level) {
+    y += "a" + std::to_string(level) + ": &a" + std::to_string(level) + " {";
+    for (int k = 0; k < 10; ++k) y += (k ? ", " : "") + std::string("k") + std::to_string(k) + ": *a" + std::to_string(level - 1);
+    y += "}\n";
+  }
+  return y;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BadInput, BadConfigFile,
+    testing::Values(BadText{"NotAMap", "- 1\n- 2\n", {"expected a map"}},
+                    BadText{"ListValue", "signal: {f_d: [1, 2]}\n", {"signal.f_d", "expected a value or a map"}},
+                    BadText{"ListAsKey", "? [signal, f_d]\n: 2\n", {"key is not a word"}},
+                    BadText{"UnknownKey", "signal: {no_such_key: 1}\n", {"signal.no_such_key"}},
+                    BadText{"WordForNumber", "signal.f_d: strong\n", {"signal.f_d", "'strong'"}},
+                    BadText{"InfiniteNumber", "signal.f_d: .inf\n", {"signal.f_d", "'.inf'"}},
+                    BadText{"OutOfRange", "sim.substeps: 1000\n", {"sim.substeps"}},
+                    BadText{"NotAnInteger", "sim.substeps: 2.5\n", {"sim.substeps", "integer"}},
+                    BadText{"UnclosedFlowMap", "signal: {f_d: 2\n", {"config.yaml"}},
+                    BadText{"AliasBomb", aliasBomb(), {"more than 10000 settings"}}),
+    [](const testing::TestParamInfo<BadText>& info) { return info.param.test_name; });
+
+class BadGridSpec : public testing::TestWithParam<BadText> {};
+
+TEST_P(BadGridSpec, ParserThrowsOneLineInputError) {
+  expectOneLineNaming(inputErrorOf([&] { duet::experiments::parseGridAxis(GetParam().text); }), GetParam().needles);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BadInput, BadGridSpec,
+    testing::Values(BadText{"NoEquals", "signal.f_d", {"--grid", "KEY=LO:HI:N"}},
+                    BadText{"NoKey", "=0:1:2", {"--grid", "KEY=LO:HI:N"}},
+                    BadText{"TwoParts", "signal.f_d=0:1", {"--grid", "KEY=LO:HI:N"}},
+                    BadText{"NanBound", "signal.f_d=nan:1:2", {"signal.f_d LO", "finite"}},
+                    BadText{"WordBound", "signal.f_d=0:high:2", {"signal.f_d HI", "'high'"}},
+                    BadText{"ZeroPoints", "signal.f_d=0:1:0", {"N must be an integer"}},
+                    BadText{"FractionalPoints", "signal.f_d=0:1:2.5", {"N must be an integer"}},
+                    BadText{"HugePointCount", "signal.f_d=0:1:1e300", {"N must be an integer in [1, 10000]"}}),
+    [](const testing::TestParamInfo<BadText>& info) { return info.param.test_name; });
+
+class BadShardSpec : public testing::TestWithParam<BadText> {};
+
+TEST_P(BadShardSpec, ParserThrowsOneLineInputError) {
+  expectOneLineNaming(inputErrorOf([&] { duet::experiments::parseShard(GetParam().text); }), GetParam().needles);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BadInput, BadShardSpec,
+    testing::Values(BadText{"NoSlash", "1", {"--shard", "I/N"}},
+                    BadText{"IndexNotBelowCount", "2/2", {"--shard", "0 <= I < N"}},
+                    BadText{"NegativeIndex", "-1/2", {"--shard", "0 <= I < N"}},
+                    BadText{"FractionalIndex", "0.5/2", {"--shard", "integers"}},
+                    BadText{"ZeroCount", "0/0", {"--shard"}},
+                    BadText{"WordCount", "0/all", {"--shard N", "'all'"}},
+                    // int(1e301) was undefined behaviour (UBSan: float-cast-overflow)
+                    BadText{"CountBeyondInt", "1e300/1e301", {"--shard", "N <= 100000"}}),
+    [](const testing::TestParamInfo<BadText>& info) { return info.param.test_name; });
+
+class BadPointMetrics : public testing::TestWithParam<BadText> {};
+
+TEST_P(BadPointMetrics, ReaderThrowsOneLineInputError) {
+  TempDir dir;
+  const std::string path = writeText(dir, "metrics.json", GetParam().text);
+  std::vector<std::string> needles = GetParam().needles;
+  needles.push_back(path);
+  expectOneLineNaming(inputErrorOf([&] { duet::experiments::readPointMetrics(path); }), needles);
+}
+
+/// {"metrics": {"a": {"a": ... 1 ...}}} nested `depth` maps deep.
+std::string deeplyNested(int depth) {
+  std::string j = "{\"metrics\": ";
+  for (int i = 0; i < depth; ++i) j += "{\"a\":";
+  j += "1";
+  j += std::string(std::size_t(depth), '}');
+  return j + "}";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BadInput, BadPointMetrics,
+    testing::Values(BadText{"Empty", "", {"not a point's metrics.json"}},
+                    BadText{"Truncated", "{\"metrics\": {\"peak_force_N\": 1", {"not a point's metrics.json"}},
+                    BadText{"TopLevelArray", "[1, 2]", {"no \"metrics\" map"}},
+                    BadText{"NoMetrics", "{\"point\": 3}", {"no \"metrics\" map"}},
+                    BadText{"MetricsNotAMap", "{\"metrics\": 5}", {"no \"metrics\" map"}},
+                    BadText{"MetricIsAnArray", "{\"metrics\": {\"hand\": [1, 2]}}", {"'hand' is an array"}},
+                    BadText{"NestedTooDeep", deeplyNested(100000), {"nests too deep"}}),
+    [](const testing::TestParamInfo<BadText>& info) { return info.param.test_name; });
+
+TEST(BadInput, SweepDefinitionThatIsNotJsonIsNamed) {
+  TempDir dir;
+  for (const std::string text : {"", "{\"signals\": ", "\xff\xfe"}) {
+    const std::string path = writeText(dir, "sweep.json", text);
+    expectOneLineNaming(inputErrorOf([&] { duet::experiments::readSweepDefinition(path); }),
+                        {path, "not a sweep definition"});
+  }
 }
 
 // ---- the good model, for contrast --------------------------------------------------------

@@ -1,6 +1,8 @@
 #include "duet/coupling/simulation.h"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
 
 #include "duet/constants.h"
@@ -52,7 +54,27 @@ class UniformGravity : public SimTK::Force::Custom::Implementation {
   mutable std::vector<Body> bodies_;
 };
 
+std::string formatTime(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", t);
+  return buf;
+}
+
+/// kFaultNanEnv's time, or NaN when it is unset or not a number.
+double readFaultTime() {
+  const char* v = std::getenv(kFaultNanEnv);
+  if (!v || !*v) return SimTK::NaN;
+  char* end = nullptr;
+  const double t = std::strtod(v, &end);
+  return end && *end == '\0' ? t : SimTK::NaN;
+}
+
 }  // namespace
+
+SimulationDiverged::SimulationDiverged(double t, const std::string& coordinate)
+    : std::runtime_error("simulation diverged at t = " + formatTime(t) + " s: " + coordinate + " is not finite"),
+      t_(t),
+      coordinate_(coordinate) {}
 
 /// Constant forces in Ground at points fixed on bodies (pushes, pulls, disturbances).
 class CoSimulation::ExternalForces : public SimTK::Force::Custom::Implementation {
@@ -102,6 +124,7 @@ CoSimulation::CoSimulation(std::shared_ptr<const robot::RobotModel> model, Simul
   if (!p.weld_base) roots.push_back(robot_->built().root);
   if (partner_) roots.push_back(partner_->root());
   for (auto b : roots) free_quaternions_.push_back(matter_.getMobilizedBody(b).getFirstQIndex(state_));
+  fault_nan_at_s_ = readFaultTime();
 }
 
 void CoSimulation::setCommands(const std::vector<double>& q_c, const std::vector<double>& qdot_c) {
@@ -171,6 +194,51 @@ void CoSimulation::advance(const Controller& controller) {
     integrate(udot_);
   }
   if (hold) exchangeHeldCommands();
+  if (!std::isnan(fault_nan_at_s_) && state_.getTime() >= fault_nan_at_s_ && !robot_->built().joints.empty()) {
+    const auto& body = matter_.getMobilizedBody(robot_->built().joints.front().body);
+    state_.updU()[body.getFirstUIndex(state_)] = SimTK::NaN;  // test-only (kFaultNanEnv)
+    fault_nan_at_s_ = SimTK::NaN;
+  }
+  checkFinite();
+}
+
+void CoSimulation::checkFinite() const {
+  // Once per control period, on the state's contiguous q and u (about 150 numbers): a
+  // non-finite value would otherwise spread through every later evaluation into the outputs.
+  const int nq = state_.getNQ(), nu = state_.getNU();
+  const double* q = state_.getQ().getContiguousScalarData();
+  const double* u = state_.getU().getContiguousScalarData();
+  int bad_q = -1, bad_u = -1;
+  for (int i = 0; i < nq && bad_q < 0; ++i)
+    if (!std::isfinite(q[i])) bad_q = i;
+  for (int i = 0; i < nu && bad_q < 0 && bad_u < 0; ++i)
+    if (!std::isfinite(u[i])) bad_u = i;
+  if (bad_q < 0 && bad_u < 0) return;
+  // Only on failure: which body owns the coordinate.
+  for (SimTK::MobilizedBodyIndex b(1); b < matter_.getNumBodies(); ++b) {
+    const auto& body = matter_.getMobilizedBody(b);
+    const int first = bad_q >= 0 ? int(body.getFirstQIndex(state_)) : int(body.getFirstUIndex(state_));
+    const int n = bad_q >= 0 ? body.getNumQ(state_) : body.getNumU(state_);
+    const int at = bad_q >= 0 ? bad_q : bad_u;
+    if (at >= first && at < first + n)
+      throw SimulationDiverged(state_.getTime(), describeBody(b) + (bad_q >= 0 ? " q" : " u") +
+                                                     (n > 1 ? "[" + std::to_string(at - first) + "]" : ""));
+  }
+  throw SimulationDiverged(state_.getTime(), std::string(bad_q >= 0 ? "q[" : "u[") +
+                                                 std::to_string(bad_q >= 0 ? bad_q : bad_u) + "]");
+}
+
+std::string CoSimulation::describeBody(SimTK::MobilizedBodyIndex b) const {
+  auto find = [b](const multibody::BuiltMultibody& built, const std::string& root_link) -> std::string {
+    if (b == built.root) return "base '" + root_link + "'";
+    for (const auto& j : built.joints)
+      if (j.body == b && !j.locked) return "joint '" + j.name + "'";
+    return "";
+  };
+  if (std::string r = find(robot_->built(), robot_->model().urdf().rootLink()); !r.empty()) return "robot " + r;
+  if (partner_)
+    if (std::string h = find(partner_->built(), "pelvis"); !h.empty()) return "follower " + h;
+  return "body " + std::to_string(int(b));
 }
 
 CoSimulation::HeldCommands CoSimulation::captureCommands() const {

@@ -12,12 +12,20 @@ namespace {
 using detail::ConfigKey;
 using detail::configKeyTable;
 
+/// More settings than a configuration file can mean (the key table has about 120 keys): YAML
+/// aliases can repeat a map exponentially often, so flattening stops here instead of hanging.
+constexpr std::size_t kMaxSettings = 10000;
+
 void flatten(const YAML::Node& node, const std::string& prefix,
              std::vector<std::pair<std::string, std::string>>& out, const std::string& path) {
+  if (out.size() > kMaxSettings)
+    throw InputError(path + ": more than " + std::to_string(kMaxSettings) + " settings (repeated aliases?)");
   if (node.IsMap()) {
-    for (const auto& kv : node)
-      flatten(kv.second, prefix.empty() ? kv.first.as<std::string>() : prefix + "." + kv.first.as<std::string>(),
-              out, path);
+    for (const auto& kv : node) {
+      if (!kv.first.IsScalar()) throw InputError(path + ": " + (prefix.empty() ? "a" : prefix + ": a") + " key is not a word");
+      const std::string key = kv.first.as<std::string>();
+      flatten(kv.second, prefix.empty() ? key : prefix + "." + key, out, path);
+    }
   } else if (node.IsScalar()) {
     out.emplace_back(prefix, node.as<std::string>());
   } else {

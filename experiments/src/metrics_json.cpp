@@ -2,6 +2,7 @@
 // every trial so that tables of many trials have the same columns), and flattened.
 #include "duet/experiments/metrics.h"
 
+#include "duet/input_error.h"
 #include "duet/io.h"
 #include "json_or_null.h"
 
@@ -67,9 +68,19 @@ nlohmann::json confidenceJson(const std::optional<ConfidenceTerms>& c) {
           {"missed_steps", count(t.missed_steps)}};
 }
 
-void flatten(const nlohmann::json& j, const std::string& prefix, std::vector<std::pair<std::string, std::string>>& out) {
+/// toJson nests three levels deep; a metrics.json read back (a sweep's point) may be edited
+/// by hand, so deeper nesting (which would recurse without bound) and arrays, which toJson
+/// never writes, are errors.
+constexpr int kMaxMetricsDepth = 16;
+
+void flatten(const nlohmann::json& j, const std::string& prefix, std::vector<std::pair<std::string, std::string>>& out,
+             int depth = 0) {
+  if (depth > kMaxMetricsDepth) throw InputError("metrics: '" + prefix.substr(0, 80) + "...' nests too deep");
   if (j.is_object()) {
-    for (auto it = j.begin(); it != j.end(); ++it) flatten(it.value(), prefix.empty() ? it.key() : prefix + "." + it.key(), out);
+    for (auto it = j.begin(); it != j.end(); ++it)
+      flatten(it.value(), prefix.empty() ? it.key() : prefix + "." + it.key(), out, depth + 1);
+  } else if (j.is_array() || j.is_binary()) {
+    throw InputError("metrics: '" + prefix + "' is an array, not a value or a map");
   } else if (j.is_null()) {
     out.emplace_back(prefix, "");
   } else if (j.is_string()) {

@@ -58,8 +58,9 @@ Shard parseShard(const std::string& spec) {
   if (slash == std::string::npos) throw InputError("--shard: '" + spec + "' is not I/N");
   const double i = parseNumber("--shard I", spec.substr(0, slash));
   const double n = parseNumber("--shard N", spec.substr(slash + 1));
-  if (n != std::floor(n) || i != std::floor(i) || n < 1 || i < 0 || i >= n)
-    throw InputError("--shard: '" + spec + "' needs integers 0 <= I < N");
+  // N at most a grid's 100000 points (expandSweep): also keeps int(n) defined.
+  if (n != std::floor(n) || i != std::floor(i) || n < 1 || n > 100000 || i < 0 || i >= n)
+    throw InputError("--shard: '" + spec + "' needs integers 0 <= I < N <= 100000");
   return {int(i), int(n)};
 }
 
@@ -225,13 +226,7 @@ SweepReport runSweep(std::shared_ptr<const robot::RobotModel> model, const Sweep
   if (fs::exists(dir)) {
     if (!fs::is_directory(dir)) throw InputError("--out: '" + spec.out + "' is not a directory");
     if (fs::exists(def_path)) {
-      nlohmann::json old;
-      try {
-        old = nlohmann::json::parse(readFile(def_path));
-      } catch (const std::exception&) {
-        throw InputError("--out: '" + def_path.string() + "' is not a sweep definition");
-      }
-      if (old != definition)
+      if (readSweepDefinition(def_path.string()) != definition)
         throw InputError("--out: '" + spec.out + "' holds a different sweep (" + def_path.string() + ")");
     } else if (!fs::is_empty(dir)) {
       throw InputError("--out: '" + spec.out + "' exists and is not a sweep folder");
@@ -247,6 +242,7 @@ SweepReport runSweep(std::shared_ptr<const robot::RobotModel> model, const Sweep
   SweepReport rep;
   rep.total = int(points.size());
   std::vector<std::function<int()>> tasks;
+  std::vector<std::string> task_names;
   for (const auto& pt : points) {
     if (pt.index % spec.shard.count != spec.shard.index) continue;
     ++rep.in_shard;
@@ -254,22 +250,49 @@ SweepReport runSweep(std::shared_ptr<const robot::RobotModel> model, const Sweep
       ++rep.skipped;
       continue;
     }
+    task_names.push_back(pt.name);
     tasks.push_back([&model, &pt, dir] {
       nlohmann::json extra;
       extra["point"] = pt.index;
       for (const auto& [k, v] : pt.values) extra["values"][k] = v;
-      writeDirectoryAtomically((dir / pt.name).string(), [&](const std::string& tmp) {
-        runTrialFolder(model, pt.params, tmp, extra);
-      });
+      try {
+        writeDirectoryAtomically((dir / pt.name).string(), [&](const std::string& tmp) {
+          runTrialFolder(model, pt.params, tmp, extra);
+        });
+      } catch (const coupling::SimulationDiverged& e) {  // no folder: a rerun tries it again
+        std::cerr << "duet: " << pt.name << ": " << e.what() << "\n";
+        return 1;
+      }
       return 0;
     });
   }
   const auto status = runInChildren(tasks, spec.jobs, progress);
   for (int s : status) (s == 0 ? rep.ran : rep.failed)++;
+  for (std::size_t t = 0; t < status.size(); ++t)  // the failed points by name
+    if (status[t] != 0) std::cerr << "duet: sweep: " << task_names[t] << " failed (exit " << status[t] << "); no folder\n";
   removeStaleTemporaries(dir);  // again: a killed run's child may have outlived the first look
   writeSweepCsv(spec.out, points);
   for (const auto& pt : points) rep.finished += fs::exists(dir / pt.name / "metrics.json") ? 1 : 0;
   return rep;
+}
+
+nlohmann::json readSweepDefinition(const std::string& path) {
+  try {
+    return nlohmann::json::parse(readFile(path));
+  } catch (const std::exception&) {
+    throw InputError("--out: '" + path + "' is not a sweep definition");
+  }
+}
+
+std::vector<std::pair<std::string, std::string>> readPointMetrics(const std::string& path) {
+  try {
+    const nlohmann::json j = nlohmann::json::parse(readFile(path));
+    if (!j.is_object() || !j.contains("metrics") || !j["metrics"].is_object())
+      throw InputError("has no \"metrics\" map");
+    return flattenMetrics(j["metrics"]);
+  } catch (const std::exception& e) {
+    throw InputError(path + ": not a point's metrics.json (" + e.what() + ")");
+  }
 }
 
 void writeSweepCsv(const std::string& dir, const std::vector<SweepPoint>& points) {
@@ -279,7 +302,7 @@ void writeSweepCsv(const std::string& dir, const std::vector<SweepPoint>& points
   for (const auto& pt : points) {
     const fs::path m = fs::path(dir) / pt.name / "metrics.json";
     if (!fs::exists(m)) continue;
-    const auto flat = flattenMetrics(nlohmann::json::parse(readFile(m)).at("metrics"));
+    const auto flat = readPointMetrics(m.string());
     if (!header) {
       csv << "point";
       for (const auto& [k, v] : pt.values) csv << "," << csvField(k);

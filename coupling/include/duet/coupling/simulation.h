@@ -8,6 +8,8 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "duet/coupling/ground_contact.h"
@@ -25,6 +27,26 @@ struct SimulationParams {
   SimTK::Transform X_GB_welded;     ///< the welded base's pose in Ground
   std::optional<PartnerParams> partner;  ///< the human follower, holding the robot's hands
 };
+
+/// The state stopped being finite: thrown by CoSimulation::advance, which checks every q and u
+/// once per control period. what() is one line naming the time and the coordinate, e.g.
+/// "simulation diverged at t = 1.234 s: robot joint 'arm_left_2_joint' u is not finite".
+class SimulationDiverged : public std::runtime_error {
+ public:
+  SimulationDiverged(double t, const std::string& coordinate);
+  double time() const { return t_; }  ///< s, the end of the control period that diverged
+  const std::string& coordinate() const { return coordinate_; }
+
+ private:
+  double t_;
+  std::string coordinate_;
+};
+
+/// Test-only fault injection (docs/reliability.md): when the environment variable
+/// DUET_TEST_FAULT_NAN_AT_S holds a time T (s), the first control period that ends at or after T
+/// sets the robot's first moving joint's velocity u to NaN, so that tests see advance() report a
+/// divergence. Read once per CoSimulation; never set it outside tests.
+inline constexpr const char* kFaultNanEnv = "DUET_TEST_FAULT_NAN_AT_S";
 
 class CoSimulation {
  public:
@@ -57,7 +79,8 @@ class CoSimulation {
   /// Advances one control period. `controller` receives the sensors read at the period's
   /// start and may call setCommands(); new commands act from the next period (one-sample
   /// delay, as in a sampled servo loop), whatever the substeps. The partner's controller runs
-  /// after it, with the same delay.
+  /// after it, with the same delay. @throws SimulationDiverged when a q or u is no longer
+  /// finite at the period's end.
   using Controller = std::function<void(const robot::RobotSensors&)>;
   void advance(const Controller& controller = {});
   /// Sets (replaces) a constant external force, N in Ground, at point p_L (m, in the frame
@@ -75,6 +98,10 @@ class CoSimulation {
  private:
   void evaluate();
   void integrate(const SimTK::Vector& udot);
+  /// @throws SimulationDiverged naming the first non-finite q (else u) in the state.
+  void checkFinite() const;
+  /// "robot joint 'NAME'", "follower base 'NAME'", ...: who owns the body's mobilizer.
+  std::string describeBody(SimTK::MobilizedBodyIndex b) const;
   /// The robot's and the partner's commands in force, and their exchange with held_ (advance()
   /// holds a period's new commands until its end when it has substeps).
   struct HeldCommands {
@@ -99,6 +126,7 @@ class CoSimulation {
   SimTK::Vector udot_, qdot_;
   SimTK::Vector_<SimTK::SpatialVec> A_GB_;
   HeldCommands held_;
+  double fault_nan_at_s_ = SimTK::NaN;  ///< kFaultNanEnv's time, NaN when unset
 };
 
 }  // namespace duet::coupling

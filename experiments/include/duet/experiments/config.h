@@ -25,6 +25,10 @@ void applySetting(TrialParams& p, const std::string& assignment);
 /// A YAML file of nested maps or dotted keys (e.g. `signal: {f_d: 2}` or `signal.f_d: 2`).
 /// @throws duet::InputError naming the file and key.
 void applyConfigFile(TrialParams& p, const std::string& path);
+/// The footstep list of `duet walk --footsteps FILE`: a YAML sequence of maps with `foot`
+/// (left | right) and `dx`, `dy` (m, world), `dyaw` (rad), each optional (default 0, left).
+/// @throws duet::InputError naming the file and step (FootstepPlan checks feasibility).
+std::vector<robot::StepCommand> readFootstepFile(const std::string& path);
 /// Every key with its current value, as text (what summary.json's "config" records).
 std::map<std::string, std::string> resolvedConfig(const TrialParams& p);
 /// The configuration keys in table order.

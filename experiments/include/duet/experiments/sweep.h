@@ -76,6 +76,13 @@ struct SweepReport {
 SweepReport runSweep(std::shared_ptr<const robot::RobotModel> model, const SweepSpec& spec,
                      const std::function<void(int, int, int)>& progress = {});
 
+/// The sweep definition a folder records (DIR/sweep.json), to compare with the one asked for.
+/// @throws duet::InputError naming the file when it is not JSON.
+nlohmann::json readSweepDefinition(const std::string& path);
+/// A finished point's metrics (POINT/metrics.json "metrics"), flattened as flattenMetrics.
+/// @throws duet::InputError naming the file when it is not such a file.
+std::vector<std::pair<std::string, std::string>> readPointMetrics(const std::string& path);
+
 /// DIR/sweep.csv from the finished point folders: point, the grid keys, then the metrics.
 void writeSweepCsv(const std::string& dir, const std::vector<SweepPoint>& points);
 

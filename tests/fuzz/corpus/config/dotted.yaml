@@ -1,0 +1,2 @@
+trial.seed: 7
+sim.substeps: 4

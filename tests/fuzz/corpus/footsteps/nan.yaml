@@ -1,0 +1,1 @@
+- {foot: left, dx: .nan}
