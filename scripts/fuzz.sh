@@ -17,6 +17,8 @@ harnesses=("$@")
 [ ${#harnesses[@]} -gt 0 ] || harnesses=(urdf config footsteps grid sweep_json metrics_json)
 
 launcher=()
+# ccache hits across clones and worktrees when paths are taken relative to the checkout.
+export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDUET_FUZZ=ON -DDUET_BUILD_TESTS=OFF \
       -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ "${launcher[@]}" >/dev/null
@@ -45,8 +47,8 @@ for h in "${harnesses[@]}"; do
     failed+=("$h")
   fi
 done
+echo "fuzz: $(( ${#harnesses[@]} - ${#failed[@]} )) passed, ${#failed[@]} failed"
 if [ ${#failed[@]} -gt 0 ]; then
   echo "fuzz.sh: findings in: ${failed[*]}"
   exit 1
 fi
-echo "fuzz.sh: ${#harnesses[@]} harnesses ran ${seconds}s each without a finding"

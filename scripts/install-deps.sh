@@ -22,6 +22,9 @@ packages=(
   ffmpeg                # H.264 video encoding and ffprobe (render)
   gnuplot-nox           # plots (experiments)
   espeak-ng             # the robot's speech as the video's audio track (render, optional)
+  # the hardening stage (docs/reliability.md): clang for libFuzzer, whose runtime
+  # (libclang_rt.fuzzer) and the sanitizers' come with libclang-rt-14-dev; ccache for rebuilds
+  clang libclang-rt-14-dev ccache
   # the study's analyses (python/duet_analysis, ctest label python): Debian's scientific stack
   python3 python3-pandas python3-scipy python3-statsmodels python3-matplotlib python3-pytest
 )

@@ -13,6 +13,8 @@ build=${1:-build-asan}
 jobs=${DUET_JOBS:-2}
 
 launcher=()
+# ccache hits across clones and worktrees when paths are taken relative to the checkout.
+export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDUET_SANITIZE=address,undefined \
       "${launcher[@]}" >/dev/null

@@ -119,6 +119,32 @@ INSTANTIATE_TEST_SUITE_P(
         BadUrdf{"FloatingJoint", "floating.urdf", {"shoulder_joint", "floating"}}),
     [](const testing::TestParamInfo<BadUrdf>& info) { return info.param.test_name; });
 
+/// URDF text too big to keep as a file: nesting and attribute lengths no robot has, which a
+/// recursive parser (TinyXML's elements, std::regex's matcher) would overflow the stack on.
+TEST(BadInput, DeeplyNestedOrHugeXmlIsAnInputError) {
+  TempDir dir;
+  std::string deep = "<robot name=\"r\">";
+  for (int i = 0; i < 200000; ++i) deep += "<a>";
+  const std::string deep_path = (dir.path() / "deep.urdf").string();
+  std::ofstream(deep_path) << deep;
+  expectOneLineNaming(inputErrorOf([&] { UrdfModel::loadFile(deep_path); }), {deep_path, "nests deeper than"});
+  // Malformed (unclosed) with a 1 MB attribute: the message names the element left open.
+  const std::string huge = "<robot name=\"r\">\n<link name=\"" + std::string(1 << 20, 'x') + "\" other=\"y\">";
+  const std::string huge_path = (dir.path() / "huge.urdf").string();
+  std::ofstream(huge_path) << huge;
+  expectOneLineNaming(inputErrorOf([&] { UrdfModel::loadFile(huge_path); }), {huge_path, "malformed XML"});
+}
+
+/// Fuzz findings kept in the harness's corpus (tests/fuzz/corpus/urdf/regression_*.urdf).
+TEST(BadInput, FuzzFoundUrdfShapesAreInputErrors) {
+  const std::string dir = std::string(DUET_TEST_DATA) + "/../fuzz/corpus/urdf/";
+  for (const auto& [file, element] : {std::pair<std::string, std::string>{"regression_box_zero_side.urdf", "<visual> 0"},
+                                      {"regression_cylinder_zero_length.urdf", "<collision> 0"}}) {
+    const std::string path = dir + file;
+    expectOneLineNaming(inputErrorOf([&] { UrdfModel::loadFile(path); }), {path, "link 'base'", element, "size"});
+  }
+}
+
 // ---- files the loader accepts but the builder or the REEM-C check rejects ----------------
 
 /// tests/data/bad/no_inertial.urdf: upper_link moves (revolute) and has no <inertial>.

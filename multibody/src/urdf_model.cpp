@@ -10,7 +10,6 @@
 #include <fstream>
 #include <functional>
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <vector>
@@ -54,18 +53,46 @@ std::string attr(const TiXmlElement* e, const char* name) {
 
 /// Structural checks urdfdom does not make: unique names, one parent per link, one root, no
 /// cycles. Reports file, line and element.
-/// The value of the name="..." attribute in a start tag's attribute text, or "".
+/// The value of the name="..." attribute in a start tag's attribute text, or "", cut to 80
+/// characters for the message. A scan, not std::regex: libstdc++'s matcher recurses once per
+/// character and overflows the stack on long attribute text (GCC bug 86164).
 std::string nameAttribute(const std::string& attributes) {
-  static const std::regex name_re(R"re((^|\s)name\s*=\s*("([^"]*)"|'([^']*)'))re");
-  std::smatch m;
-  if (!std::regex_search(attributes, m, name_re)) return "";
-  return m[3].matched ? m[3].str() : m[4].str();
+  const std::size_t n = attributes.size();
+  for (std::size_t i = 0; i < n;) {
+    while (i < n && std::isspace(static_cast<unsigned char>(attributes[i]))) ++i;
+    const std::size_t key = i;
+    while (i < n && attributes[i] != '=' && !std::isspace(static_cast<unsigned char>(attributes[i]))) ++i;
+    const std::string name = attributes.substr(key, i - key);
+    while (i < n && std::isspace(static_cast<unsigned char>(attributes[i]))) ++i;
+    if (i >= n || attributes[i] != '=') {  // a word without a value: skip it
+      if (i == key) ++i;
+      continue;
+    }
+    ++i;
+    while (i < n && std::isspace(static_cast<unsigned char>(attributes[i]))) ++i;
+    if (i >= n || (attributes[i] != '"' && attributes[i] != '\'')) return "";
+    const char quote = attributes[i++];
+    const std::size_t end = attributes.find(quote, i);
+    if (end == std::string::npos) return "";
+    if (name == "name") {
+      const std::string value = attributes.substr(i, end - i);
+      return value.size() > 80 ? value.substr(0, 80) + "..." : value;
+    }
+    i = end + 1;
+  }
+  return "";
 }
+
+/// URDF nests five elements deep (robot, link, visual, geometry, box); TinyXML parses nested
+/// elements recursively, so text nested past this is refused before it reaches TinyXML.
+constexpr std::size_t kMaxXmlDepth = 64;
 
 /// For malformed XML (TinyXML names neither the element nor where it began): the innermost
 /// element left open at the first mismatched end tag or at the end of the text, as
 /// "link 'upper_link' opened at line 7 is not closed"; "" when every element is closed.
-std::string findUnclosedElement(const std::string& xml) {
+/// With `too_deep`, stops at the first element nested deeper than kMaxXmlDepth, sets it, and
+/// names that element.
+std::string findUnclosedElement(const std::string& xml, bool* too_deep = nullptr) {
   struct Open {
     std::string tag, name;
     int line;
@@ -83,7 +110,7 @@ std::string findUnclosedElement(const std::string& xml) {
     advanceTo(e == std::string::npos ? n : e + end.size());
   };
   auto describe = [](const Open& o, const std::string& problem) {
-    return o.tag + (o.name.empty() ? "" : " '" + o.name + "'") + " opened at line " +
+    return o.tag.substr(0, 80) + (o.name.empty() ? "" : " '" + o.name + "'") + " opened at line " +
            std::to_string(o.line) + " " + problem;
   };
   while (i < n) {
@@ -130,6 +157,10 @@ std::string findUnclosedElement(const std::string& xml) {
         open.pop_back();
       } else if (attributes.empty() || attributes.back() != '/') {
         open.push_back({tag, nameAttribute(attributes), tag_line});
+        if (too_deep && open.size() > kMaxXmlDepth) {
+          *too_deep = true;
+          return describe(open.back(), "nests deeper than " + std::to_string(kMaxXmlDepth) + " elements");
+        }
       }
     }
   }
@@ -137,6 +168,8 @@ std::string findUnclosedElement(const std::string& xml) {
 }
 
 void checkTreeStructure(const std::string& xml, const std::string& source) {
+  bool too_deep = false;
+  if (const std::string deep = findUnclosedElement(xml, &too_deep); too_deep) fail(source, "malformed XML: " + deep);
   TiXmlDocument doc;
   doc.Parse(xml.c_str());
   if (doc.Error()) {
@@ -246,7 +279,11 @@ Shape toShape(const urdf::GeometrySharedPtr& g, const urdf::Pose& origin, const 
     default:
       fail(source, where + ": only box, cylinder and sphere geometry are supported");
   }
-  if (!finite(s.size) || s.size[0] <= 0) fail(source, where + ": non-positive or non-finite size");
+  // Every side a box has, a cylinder's radius and length, a sphere's radius: Simbody's
+  // decorations assert on a zero one (fuzz finding: <box size="0.2 0.0 0.3"> aborted).
+  const int sides = s.kind == ShapeKind::Box ? 3 : s.kind == ShapeKind::Cylinder ? 2 : 1;
+  for (int i = 0; i < sides; ++i)
+    if (!std::isfinite(s.size[i]) || !(s.size[i] > 0)) fail(source, where + ": non-positive or non-finite size");
   return s;
 }
 

@@ -65,9 +65,9 @@ inline std::vector<std::string> lines(const std::string& text) {
 
 }  // namespace duet::fuzz
 
-/// Runs `body`, swallowing duet::InputError only.
-#define DUET_FUZZ_EXPECT_INPUT_ERROR(body) \
-  try {                                     \
-    body;                                   \
-  } catch (const duet::InputError&) {       \
+/// Runs the statements given, swallowing duet::InputError only.
+#define DUET_FUZZ_EXPECT_INPUT_ERROR(...) \
+  try {                                    \
+    __VA_ARGS__;                           \
+  } catch (const duet::InputError&) {      \
   }
