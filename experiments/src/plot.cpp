@@ -172,8 +172,10 @@ PlotScript sweepPlotScript(const std::string& dir) {
     // A metric absent at every point (the follower's, in a sweep without it) has nothing to plot.
     if (std::all_of(csv.rows.begin(), csv.rows.end(), [mc](const auto& r) { return r[std::size_t(mc)].empty(); }))
       continue;
-    const std::string safe = [&] {
-      std::string n = metric;
+    // (A copy, not the binding itself: C++17 lambdas cannot capture structured bindings, which
+    // clang enforces; the fuzz build compiles this file with clang.)
+    const std::string safe = [name = metric] {
+      std::string n = name;
       std::replace(n.begin(), n.end(), '.', '_');
       return n;
     }();
