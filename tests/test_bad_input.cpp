@@ -143,6 +143,8 @@ TEST(BadInput, FuzzFoundUrdfShapesAreInputErrors) {
     const std::string path = dir + file;
     expectOneLineNaming(inputErrorOf([&] { UrdfModel::loadFile(path); }), {path, "link 'base'", element, "size"});
   }
+  const std::string percent = dir + "regression_percent_n.urdf";  // urdfdom's printf of "n%n"
+  expectOneLineNaming(inputErrorOf([&] { UrdfModel::loadFile(percent); }), {percent, "line 13", "'%'"});
 }
 
 // ---- files the loader accepts but the builder or the REEM-C check rejects ----------------

@@ -5,6 +5,7 @@
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <fstream>
@@ -165,6 +166,26 @@ std::string findUnclosedElement(const std::string& xml, bool* too_deep = nullptr
     }
   }
   return open.empty() ? "" : describe(open.back(), "is not closed (end of file)");
+}
+
+/// urdfdom passes some of the file's text (a number it cannot read) to console_bridge as a
+/// printf format: a '%' there is read as a conversion, and "%n" writes through a garbage
+/// pointer (fuzz finding: <origin xyz="0 n%n 0"> crashed in vsnprintf). No URDF value needs a
+/// '%', so one outside a comment is refused before urdfdom sees the text.
+void checkNoPercent(const std::string& xml, const std::string& source) {
+  int line = 1;
+  for (std::size_t i = 0; i < xml.size(); ++i) {
+    if (xml.compare(i, 4, "<!--") == 0) {
+      const std::size_t end = xml.find("-->", i + 4);
+      const std::size_t stop = end == std::string::npos ? xml.size() : end + 3;
+      line += int(std::count(xml.begin() + long(i), xml.begin() + long(stop), '\n'));
+      i = stop - 1;
+    } else if (xml[i] == '\n') {
+      ++line;
+    } else if (xml[i] == '%') {
+      fail(source, "line " + std::to_string(line) + ": '%' is not accepted outside comments (urdfdom would read it as a format)");
+    }
+  }
 }
 
 void checkTreeStructure(const std::string& xml, const std::string& source) {
@@ -382,6 +403,7 @@ UrdfModel UrdfModel::loadFile(const std::string& path) {
 
 UrdfModel UrdfModel::loadString(const std::string& xml, const std::string& source) {
   checkTreeStructure(xml, source);
+  checkNoPercent(xml, source);
   urdf::ModelInterfaceSharedPtr parsed;
   {
     ScopedCapture capture;
