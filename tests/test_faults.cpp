@@ -35,11 +35,13 @@ class ScopedFault {
   ~ScopedFault() { unsetenv(duet::coupling::kFaultNanEnv); }
 };
 
-/// The robot's first moving joint in the model's file order: the one the hook poisons.
+/// The robot's first moving, unlocked joint in file order: the one the hook poisons.
 std::string firstMovingJoint() {
   const auto& model = duet::test::reemc();
   duet::coupling::CoSimulation sim(model);
-  return sim.robot().built().joints.front().name;
+  for (const auto& j : sim.robot().built().joints)
+    if (!j.locked) return j.name;
+  return "";
 }
 
 /// The text's last line, without its '\n'.

@@ -194,9 +194,12 @@ void CoSimulation::advance(const Controller& controller) {
     integrate(udot_);
   }
   if (hold) exchangeHeldCommands();
-  if (!std::isnan(fault_nan_at_s_) && state_.getTime() >= fault_nan_at_s_ && !robot_->built().joints.empty()) {
-    const auto& body = matter_.getMobilizedBody(robot_->built().joints.front().body);
-    state_.updU()[body.getFirstUIndex(state_)] = SimTK::NaN;  // test-only (kFaultNanEnv)
+  if (!std::isnan(fault_nan_at_s_) && state_.getTime() >= fault_nan_at_s_) {  // test-only (kFaultNanEnv)
+    for (const auto& j : robot_->built().joints)
+      if (!j.locked) {
+        state_.updU()[matter_.getMobilizedBody(j.body).getFirstUIndex(state_)] = SimTK::NaN;
+        break;
+      }
     fault_nan_at_s_ = SimTK::NaN;
   }
   checkFinite();

@@ -44,7 +44,7 @@ class SimulationDiverged : public std::runtime_error {
 
 /// Test-only fault injection (docs/reliability.md): when the environment variable
 /// DUET_TEST_FAULT_NAN_AT_S holds a time T (s), the first control period that ends at or after T
-/// sets the robot's first moving joint's velocity u to NaN, so that tests see advance() report a
+/// sets the velocity u of the robot's first moving, unlocked joint to NaN, so that tests see advance() report a
 /// divergence. Read once per CoSimulation; never set it outside tests.
 inline constexpr const char* kFaultNanEnv = "DUET_TEST_FAULT_NAN_AT_S";
 
