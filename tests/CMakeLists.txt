@@ -73,6 +73,8 @@ duet_test(test_cli_outputs LABEL cli CLI LIBS nlohmann_json::nlohmann_json)
 duet_test(test_render_cli LABEL cli CLI LIBS PkgConfig::DUET_TEST_LIBPNG nlohmann_json::nlohmann_json)
 # Sweeps and protocols through sbatch on a real (local, one-node) Slurm.
 duet_test(test_slurm LABEL slurm CLI)
+# Injected faults: a diverging simulation in a trial and in a sweep (docs/reliability.md).
+duet_test(test_faults LABEL cli CLI)
 
 # A downstream project finds the installed package and links against it.
 add_test(NAME install_and_consume
