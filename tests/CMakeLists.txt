@@ -27,7 +27,12 @@ function(duet_test name)
     add_dependencies(${name} duet)
   endif()
   duet_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${T_LABEL})
+  if(T_LABEL STREQUAL "slurm")
+    # One local Slurm node: its tests take turns (ctest -j2 would share the node's CPUs).
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${T_LABEL} RESOURCE_LOCK slurm)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${T_LABEL})
+  endif()
 endfunction()
 
 # Models, kinematics, sensors and the laws, each against an oracle.

@@ -38,14 +38,21 @@ Shell shell(const std::string& command) {
 /// Why Slurm cannot take jobs here ("" when it can): sinfo must answer and show a node that
 /// takes work.
 std::string slurmProblem() {
-  const Shell s = shell("sinfo -h -o %T");
-  if (s.code != 0)
-    return "Slurm is not up (sinfo: exit " + std::to_string(s.code) + ": " + s.out +
-           "); start it with scripts/local-slurm.sh start";
-  if (s.out.find("idle") == std::string::npos && s.out.find("mix") == std::string::npos &&
-      s.out.find("alloc") == std::string::npos)
-    return "Slurm has no node that takes work (sinfo states: " + s.out + ")";
-  return "";
+  // A node still "completing" the previous test's cancelled jobs takes work again within
+  // seconds: wait up to 60 s for it before calling Slurm unusable.
+  std::string states;
+  for (int tries = 0; tries < 60; ++tries) {
+    const Shell s = shell("sinfo -h -o %T");
+    if (s.code != 0)
+      return "Slurm is not up (sinfo: exit " + std::to_string(s.code) + ": " + s.out +
+             "); start it with scripts/local-slurm.sh start";
+    if (s.out.find("idle") != std::string::npos || s.out.find("mix") != std::string::npos ||
+        s.out.find("alloc") != std::string::npos)
+      return "";
+    states = s.out;
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+  }
+  return "Slurm has no node that takes work after 60 s (sinfo states: " + states + ")";
 }
 
 class Slurm : public ::testing::Test {

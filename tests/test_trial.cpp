@@ -82,20 +82,20 @@ TEST(TrialFiles, EventColumnsAreTypedFromTheRecord) {
   const std::string csv = experiments::formatEventsCsv({});
   EXPECT_EQ(csv,
             "t,actor,kind,step,box_step,foot,hand,confidence,channel,first_percept_t,go_t,waited_s,hesitation_s,"
-            "hand_error_m,text\n");
+            "decided_confidence,hand_error_m,text\n");
   auto lift = makeEvent(2.5, Actor::Robot, EventKind::Liftoff);
   lift.foot = 0;
   lift.step = 3;
-  EXPECT_EQ(eventRow(lift), "2.5,robot,liftoff,3,,left,,,,,,,,,");
+  EXPECT_EQ(eventRow(lift), "2.5,robot,liftoff,3,,left,,,,,,,,,,");
   auto cue = makeEvent(1.6, Actor::Robot, EventKind::Cue);
   cue.step = 2;
   cue.box_step = 2;
   cue.hand = 1;
-  EXPECT_EQ(eventRow(cue), "1.6,robot,cue,2,2,,right,,,,,,,,");
+  EXPECT_EQ(eventRow(cue), "1.6,robot,cue,2,2,,right,,,,,,,,,");
   auto stop = makeEvent(4, Actor::Robot, EventKind::SafetyStop);
   stop.hand = 0;
   stop.hand_error_m = 0.1503;
-  EXPECT_EQ(eventRow(stop), "4,robot,safety_stop,,,,left,,,,,,,0.1503,");
+  EXPECT_EQ(eventRow(stop), "4,robot,safety_stop,,,,left,,,,,,,,0.1503,");
   // A decision: waited and hesitation are its time less the first percept's and the go percept's.
   auto decision = makeEvent(1.9, Actor::Human, EventKind::Decision);
   decision.foot = 1;
@@ -104,13 +104,13 @@ TEST(TrialFiles, EventColumnsAreTypedFromTheRecord) {
   decision.channel = duet::human::PerceptChannel::Displacement;
   decision.first_percept_t = 1.5;
   decision.go_t = 1.75;
-  EXPECT_EQ(eventRow(decision), "1.9,human,decision,,2,right,,0.85714,displacement,1.5,1.75,0.4,0.15,,");
+  EXPECT_EQ(eventRow(decision), "1.9,human,decision,,2,right,,0.85714,displacement,1.5,1.75,0.4,0.15,,,");
   auto human_land = makeEvent(3.1, Actor::Human, EventKind::Landing);
   human_land.foot = 0;
-  EXPECT_EQ(eventRow(human_land), "3.1,human,landing,,,left,,,,,,,,,");
+  EXPECT_EQ(eventRow(human_land), "3.1,human,landing,,,left,,,,,,,,,,");
   auto speech = makeEvent(1.0 / 3, Actor::Robot, EventKind::Speech);
   speech.text = "One, forward";
-  EXPECT_EQ(eventRow(speech), "0.333333333,robot,speech,,,,,,,,,,,,\"One, forward\"");
+  EXPECT_EQ(eventRow(speech), "0.333333333,robot,speech,,,,,,,,,,,,,\"One, forward\"");
   // One described column per written column.
   EXPECT_EQ(experiments::eventColumnInfo().size(),
             std::size_t(std::count(csv.begin(), csv.end(), ',') + 1));
