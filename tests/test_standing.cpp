@@ -121,6 +121,34 @@ TEST(Simulation, NewCommandsActFromTheNextPeriodAtAnySubstepCount) {
   for (int substeps : {1, 10}) EXPECT_GT(elbowAfter(substeps, 2), 5e-4) << substeps;
 }
 
+// SimulationParams::servo reaches the robot's joints: the welded robot's elbow, stepped by
+// 0.1 rad from rest, follows the critically damped servo law's closed form for the configured
+// bandwidth w, Δq(t) = 0.1 (1 − (1 + w t) e^(−w t)), t from the period the command acts in.
+// Ten substeps of 0.2 ms (w dt ≤ 0.012) keep the integration error under 1 % of the step, so
+// 2 % tells the bandwidths 20 and 60 rad/s apart (their responses differ by 45 % at t = 1/20 s).
+TEST(Simulation, ServoBandwidthIsTheConfiguredOne) {
+  for (double w : {20.0, 60.0}) {
+    duet::coupling::SimulationParams p;
+    p.weld_base = true;
+    p.substeps = 10;
+    p.servo.bandwidth_rad_s = w;
+    duet::coupling::CoSimulation sim(model(), p);
+    sim.placeStanding(duet::experiments::standingPosture());
+    const int elbow = sim.robot().jointIndex("arm_left_4_joint");
+    const double q0 = sim.robot().getJointPositions(sim.getState())[elbow];
+    std::vector<double> q_c = sim.robot().commands();
+    q_c[elbow] += 0.1;
+    sim.advance([&](const duet::robot::RobotSensors&) { sim.setCommands(q_c); });
+    const double t_acts = sim.time();
+    for (double t : {0.05, 0.1}) {
+      while (sim.time() - t_acts < t - 1e-9) sim.advance();
+      const double dq = sim.robot().getJointPositions(sim.getState())[elbow] - q0;
+      const double wt = w * (sim.time() - t_acts);
+      EXPECT_NEAR(dq, 0.1 * (1 - (1 + wt) * std::exp(-wt)), 2e-3) << "w " << w << " t " << t;
+    }
+  }
+}
+
 TEST(Standing, IsDeterministic) {
   StandingParams p;
   p.duration_s = 1.0;

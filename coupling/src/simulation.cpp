@@ -102,7 +102,7 @@ CoSimulation::CoSimulation(std::shared_ptr<const robot::RobotModel> model, Simul
     throw InputError("simulation: control period must be > 0 and substeps >= 1");
   matter_.setShowDefaultGeometry(false);
   SimTK::Force::Custom(forces_, new UniformGravity(matter_, SimTK::Vec3(0, 0, -kGravity)));
-  robot_ = std::make_unique<robot::Robot>(model, matter_, p.weld_base, p.X_GB_welded);
+  robot_ = std::make_unique<robot::Robot>(model, matter_, p.weld_base, p.X_GB_welded, p.servo);
   ground_ = new GroundContact(matter_, forces_, p.ground);
   SimTK::Force::Custom(forces_, ground_);
   external_ = new ExternalForces(matter_);

@@ -311,7 +311,8 @@ Eigen::Isometry3d WalkingController::calcPelvisTarget(const Eigen::Vector2d& com
 
 void WalkingController::updateServoLead(double t) {
   const double T = params_.preview.period_s;
-  const double w = params_.servo_bandwidth_rad_s, zeta = params_.servo_damping_ratio;
+  // The servo-lag feed-forward inverts the servos the robot has (Robot::servo()).
+  const double w = robot_.servo().bandwidth_rad_s, zeta = robot_.servo().damping_ratio;
   const double t1 = t + T;
   const PlannedStep* step = plan_.stepAt(t1);
   for (int side = 0; side < 2; ++side) {

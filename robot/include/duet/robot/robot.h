@@ -123,6 +123,8 @@ class Robot {
   /// A_GB (one per body, Ground; e.g. from SimbodyMatterSubsystem::calcAccelerationIgnoringConstraints).
   RobotSensors readSensors(const SimTK::State& s, const SimTK::Vector_<SimTK::SpatialVec>& A_GB) const;
   /// Forward dynamics of a system that holds this robot and nothing else (no other mobilities).
+  /// The joint servos' gains (bandwidth, damping ratio), as built.
+  const ServoParams& servo() const { return servo_; }
   /// Every servoed joint's acceleration is its servo law (as its prescribed Motion gives it), so
   /// only the free base's six are unknown: the body accelerations are computed with the base's
   /// at zero, then the base's follows from Newton-Euler for the whole robot (its momentum rate

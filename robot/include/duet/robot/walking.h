@@ -94,9 +94,6 @@ struct WalkingParams {
   StepLimits limits;
   PreviewParams preview;          ///< com_height_m is replaced at start-up by the model's
   double pelvis_height_m = 0.80;  ///< constant pelvis height over the ground while walking
-  /// The joint servos (ServoParams), for the servo-lag feed-forward.
-  double servo_bandwidth_rad_s = ServoParams{}.bandwidth_rad_s;
-  double servo_damping_ratio = ServoParams{}.damping_ratio;
   /// Servo-lag feed-forward: the feet and the pelvis are commanded at plan + lead, lead the
   /// planned acceleration through stepServoLead (the servo's exact inverse), so the joints
   /// track the plan instead of lagging it by acc / w^2 - 2 zeta jerk / w^3 + ... (the swing
