@@ -158,6 +158,57 @@ TEST_F(Slurm, CancelledTaskIsMadeUpByTheSameCommand) {
     EXPECT_EQ(e.path().filename().string().find(".tmp~"), std::string::npos) << "leftover " << e.path();
 }
 
+/// The Slurm state of array task `task` ("A_2"): PENDING, RUNNING, ... or "" once it has left
+/// the queue.
+std::string taskState(const std::string& task) {
+  const Shell s = shell("squeue -h -r -j " + task.substr(0, task.find('_')) + " -o '%i %T'");
+  std::stringstream ss(s.out);
+  for (std::string id, state; ss >> id >> state;)
+    if (id == task) return state;
+  return "";
+}
+
+TEST_F(Slurm, ResubmittingWhileTheArrayIsActiveSendsOnlyWhatNoActiveTaskHolds) {
+  duet::test::TempDir root("slurm_active");
+  const fs::path local = root.path() / "local", cluster = root.path() / "cluster";
+  ASSERT_EQ(runCli(with(kSweep, {"--jobs", "2", "--out", local.string()})).code, 0);
+  // A throttle of 1 keeps tasks 1 and 2 queued while task 0 runs (3 points of seconds each).
+  const auto command = with(kSweep, {"--slurm", "--tasks", "3", "--array-throttle", "1", "--out", cluster.string()});
+  const CliRun b = runCli(command);
+  ASSERT_EQ(b.code, 0) << b.err;
+  const auto [array, merge] = jobIds(b.out);
+  ASSERT_FALSE(merge.empty()) << b.out;
+
+  // Every missing point is in a task still queued or running: nothing is sent twice.
+  const CliRun again = runCli(command);
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_NE(again.out.find("nothing to submit: the missing points are all in array job " + array), std::string::npos)
+      << again.out;
+
+  // Take the last task out of the queue before it starts: the same command sends that shard
+  // alone, and its merge waits for the first array too.
+  const std::string last = array + "_2";
+  const std::string state = taskState(last);
+  ASSERT_EQ(state, "PENDING") << "task " << last << " left the queue before the test could cancel it";
+  ASSERT_EQ(shell("scancel " + last).code, 0);
+  for (int tries = 0; tries < 100 && !taskState(last).empty(); ++tries)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const CliRun c = runCli(command);
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_NE(c.out.find("(1 of 3 tasks"), std::string::npos) << c.out;
+  const auto [array2, merge2] = jobIds(c.out);
+  ASSERT_FALSE(merge2.empty()) << c.out;
+  const std::string merge_script = readText(cluster / "slurm" / "merge.sbatch");
+  EXPECT_NE(merge_script.find(array), std::string::npos) << merge_script;
+  EXPECT_NE(merge_script.find(array2), std::string::npos) << merge_script;
+
+  waitForJobs({array, array2, merge, merge2});
+  EXPECT_EQ(readText(cluster / "sweep.csv"), readText(local / "sweep.csv"));
+  // Two arrays and two merges recorded; the first merge was superseded, not run twice.
+  const std::string jobs = readText(cluster / "slurm" / "jobs.tsv");
+  EXPECT_EQ(jobs, "array " + array + " 3\nmerge " + merge + "\narray " + array2 + " 3\nmerge " + merge2 + "\n");
+}
+
 TEST_F(Slurm, ProtocolEqualsTheLocalProtocol) {
   duet::test::TempDir root("slurm_protocol");
   const fs::path local = root.path() / "local", cluster = root.path() / "cluster";
