@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Check duet's REEM-C model robot/models/reemc.urdf against shared/reference/reemc_facts.md.
+"""Check duet's REEM-C model robot/models/reemc.urdf against the published REEM-C
+numbers (docs/model.md lists them and their source; "facts section N" is its §N).
 
 Standard library only. Zero-pose forward kinematics with base_link at the origin, URDF
 convention R = Rz(yaw) Ry(pitch) Rx(roll) for <origin rpy>. Prints the numbers and asserts:

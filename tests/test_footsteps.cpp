@@ -1,4 +1,4 @@
-// Footstep plans: the box-step table against shared/spec/box_step.md, plan geometry and timing,
+// Footstep plans: the box-step table against docs/method.md §2, plan geometry and timing,
 // the ZMP reference and the swing trajectory, and rejection of infeasible plans.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// duet's REEM-C against the numbers of shared/reference/reemc_facts.md (§1, §4, §5, §8).
+// duet's REEM-C against the published numbers of docs/model.md (§1, §4, §5, §8).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -13,7 +13,7 @@ namespace duet::robot {
 
 namespace {
 
-// The box step of shared/spec/box_step.md, in one place. Columns: step, count word, the robot's
+// The box step of docs/method.md §2, in one place. Columns: step, count word, the robot's
 // stepping foot, its world displacement (dx, dy) m, kind, the cue direction (HW force / HD offset
 // direction, base frame), and the SD phrase.
 //

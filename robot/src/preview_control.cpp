@@ -1,5 +1,5 @@
 // ZMP preview control (Kajita et al. 2003, integral-action form of Katayama 1985).
-// See /work/shared/reference/notes_walking_simbody.md §1 for the formulas and oracle values.
+// Oracle values: jrl-walkgen's published gain table (tests/test_preview_control.cpp, docs/parameters.md).
 #include "duet/robot/preview_control.h"
 
 #include <algorithm>

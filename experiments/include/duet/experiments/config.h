@@ -1,5 +1,5 @@
 #pragma once
-// Trial configuration by dotted keys (shared/spec/interfaces.md): one table of keys, used by a
+// Trial configuration by dotted keys (docs/configuration.md): one table of keys, used by a
 // YAML file (--config), by --set KEY=VALUE, to write the resolved configuration, and to list
 // every key with its default, unit, range and meaning (`duet config`, docs/configuration.md).
 

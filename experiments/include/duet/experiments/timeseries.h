@@ -1,5 +1,5 @@
 #pragma once
-// A trial's timeseries (shared/spec/interfaces.md "timeseries.csv"): one typed record per
+// A trial's timeseries (docs/outputs.md "timeseries.csv"): one typed record per
 // sample, so that a reader names a field (a missing one does not compile) instead of looking a
 // column up by its name. The CSV column names live in one table, in timeseries.cpp.
 

@@ -15,7 +15,7 @@ namespace duet::robot {
 enum class Foot { Left = 0, Right = 1 };
 const char* toString(Foot f);
 
-/// One row of shared/spec/box_step.md's leader table (plus the phrase the robot says for SD).
+/// One row of the box step's leader table (docs/method.md §2) (plus the phrase the robot says for SD).
 struct BoxStepRow {
   int step;                    ///< 1..6
   const char* count_word;      ///< "one" .. "six"
