@@ -24,6 +24,7 @@
 #include "duet/experiments/trial.h"
 #include "duet/experiments/trial_folder.h"
 #include "duet/human/body.h"
+#include "duet/render/live_view.h"
 #include "duet/constants.h"
 #include "duet/input_error.h"
 #include "duet/io.h"
@@ -200,19 +201,43 @@ struct TrialOptions {
   std::vector<std::string> sets;
   std::string out;
   bool force = false;
+  std::shared_ptr<duet::cli::VisualizeOptions> view = std::make_shared<duet::cli::VisualizeOptions>();
 };
 
 int runTrialCommand(const ModelOptions& o, const TrialOptions& t) {
   duet::experiments::requireOutputFolder(t.out, t.force);
-  const duet::experiments::TrialParams p =
+  duet::experiments::TrialParams p =
       duet::experiments::buildTrialParams(t.signals, t.config, t.sets, duet::cli::trialKeyOverrides(*t.keys));
+  duet::cli::checkVisualizeOptions(*t.view);
+  if (t.view->on)
+    if (const auto problem = duet::render::LiveView::displayProblem()) duet::failInput("--visualize", *problem);
   const auto model = loadModel(o);
+  // The live view only reads each frame's state: the trial's outputs are the same without it.
+  std::unique_ptr<duet::render::LiveView> view;
+  if (t.view->on) {
+    duet::render::LiveViewOptions vo;
+    vo.speed = t.view->speed;
+    vo.title = "duet trial " + t.signals;
+    view = std::make_unique<duet::render::LiveView>(vo);
+    p.frame_rate_hz = vo.frame_rate_hz;
+    p.on_frame = [&view](const duet::coupling::CoSimulation& sim) {
+      try {
+        view->show(sim.system(), sim.getState());
+      } catch (const duet::render::DisplayUnavailable& e) {
+        duet::failInput("--visualize", e.what());  // as without DISPLAY: the run's environment
+      }
+    };
+  }
   duet::cli::ProgressLine progress("trial");
   duet::experiments::TrialRecord record;
   duet::experiments::replaceFolder(t.out, t.force, [&](const std::string& tmp) {
     record = duet::experiments::runTrialFolder(model, p, tmp, {}, [&](double f) { progress.update(f); });
   });
   progress.finish();
+  if (view) {
+    if (view->lost()) duet::cli::info() << "live view: the window was closed; the trial ran on\n";
+    view->close();
+  }
   const duet::experiments::TrialResult& r = record.result;
   auto& out = duet::cli::info();
   out << r.signals << ": steps " << r.robot_steps
@@ -266,6 +291,7 @@ void addTrialCommand(CLI::App& app, duet::cli::CommandList& list, ModelOptions& 
   cmd->add_option("--set", o->sets, "KEY=VALUE (repeatable), e.g. signal.f_d=2");
   cmd->add_option("--out", o->out, "output directory (absent or empty, or --force)")->required();
   cmd->add_flag("--force", o->force, "replace a non-empty --out folder (no file of the earlier run stays)");
+  duet::cli::addVisualizeOptions(cmd, o->view);
   list.push_back({cmd, [&model_options, o] { return runTrialCommand(model_options, *o); }});
 }
 

@@ -57,4 +57,25 @@ inline std::vector<std::pair<std::string, std::string>> trialKeyOverrides(const 
   return extra;
 }
 
+/// duet trial's live view (render/live_view.h): --visualize and the pace it shows the trial at.
+struct VisualizeOptions {
+  bool on = false;
+  double speed = 1.0;  ///< simulated s per real s; 0: as fast as the simulation runs
+};
+
+/// Adds --visualize and --visualize-speed, storing into `o` (which outlives the parse).
+inline void addVisualizeOptions(CLI::App* cmd, const std::shared_ptr<VisualizeOptions>& o) {
+  cmd->add_flag("--visualize", o->on,
+                "show the running trial in Simbody's Visualizer (needs an X display: DISPLAY)");
+  cmd->add_option("--visualize-speed", o->speed,
+                  "with --visualize: simulated s per real s (1 real time; 0 as fast as it runs)")
+      ->capture_default_str();
+}
+
+/// @throws InputError("--visualize-speed: V must be >= 0") unless the speed is finite, >= 0.
+inline void checkVisualizeOptions(const VisualizeOptions& o) {
+  if (!(o.speed >= 0) || !std::isfinite(o.speed))
+    failInput("--visualize-speed", formatNumber(o.speed) + " must be >= 0");
+}
+
 }  // namespace duet::cli

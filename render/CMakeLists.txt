@@ -1,5 +1,5 @@
 # Headless rendering: OSMesa context, the renderer (Simbody decorations -> shaded frames),
-# PNG (libpng) and MP4 (ffmpeg CLI) output.
+# PNG (libpng) and MP4 (ffmpeg CLI) output; and the live view (Simbody's Visualizer, live_view.h).
 pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 # The overlay's font (Debian's fonts-dejavu-core).
@@ -18,7 +18,8 @@ add_library(duet_render
   src/floor_shadows.cpp
   src/items.cpp
   src/overlay.cpp
-  src/video.cpp)
+  src/video.cpp
+  src/live_view.cpp)
 add_library(duet::render ALIAS duet_render)
 target_include_directories(duet_render PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -27,5 +28,9 @@ target_link_libraries(duet_render PUBLIC duet_common ${Simbody_LIBRARIES})
 # Debian's libOSMesa exports the GL API itself (glClear, glReadPixels, ...): no -lGL needed.
 target_link_libraries(duet_render PRIVATE PkgConfig::OSMESA PkgConfig::LIBPNG PkgConfig::FREETYPE)
 target_compile_definitions(duet_render PRIVATE DUET_FONT_FILE="${DUET_FONT_FILE}")
+# Where the live view finds simbody-visualizer (Debian: .../simbody/libexec).
+list(GET Simbody_VIZ_DIR 0 DUET_SIMBODY_VIZ_DIR)
+set_property(SOURCE src/live_view.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  DUET_SIMBODY_VIZ_DIR="${DUET_SIMBODY_VIZ_DIR}")
 duet_warnings(duet_render)
 set_target_properties(duet_render PROPERTIES EXPORT_NAME render)
