@@ -11,12 +11,13 @@ set(DUET_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 #   sim   simulated trials, walks and the coupled follower (seconds to a minute per file)
 #   cli   runs the built `duet` executable (CLI marks the dependency on it)
 #   slurm submits to a running Slurm (scripts/local-slurm.sh start); fails when there is none
+#   visual  the live view in Simbody's Visualizer under Xvfb (xvfb; ffmpeg's x11grab)
 # (python/CMakeLists.txt adds the analysis package's tests with the label python.)
 # Tests include "support/duet_test_support.h" for what they share.
 function(duet_test name)
   cmake_parse_arguments(T "CLI" "LABEL" "LIBS" ${ARGN})
-  if(NOT T_LABEL MATCHES "^(unit|sim|cli|slurm)$")
-    message(FATAL_ERROR "duet_test(${name}): LABEL must be unit, sim, cli or slurm")
+  if(NOT T_LABEL MATCHES "^(unit|sim|cli|slurm|visual)$")
+    message(FATAL_ERROR "duet_test(${name}): LABEL must be unit, sim, cli, slurm or visual")
   endif()
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE duet_experiments GTest::gtest_main ${T_LIBS})
@@ -76,6 +77,8 @@ duet_test(test_protocol LABEL cli CLI)
 duet_test(test_plot LABEL cli CLI)
 duet_test(test_cli_outputs LABEL cli CLI LIBS nlohmann_json::nlohmann_json)
 duet_test(test_render_cli LABEL cli CLI LIBS PkgConfig::DUET_TEST_LIBPNG nlohmann_json::nlohmann_json)
+# duet trial --visualize: Simbody's Visualizer window under Xvfb, screenshots by x11grab.
+duet_test(test_visualize LABEL visual CLI LIBS PkgConfig::DUET_TEST_LIBPNG nlohmann_json::nlohmann_json)
 # Sweeps and protocols through sbatch on a real (local, one-node) Slurm.
 duet_test(test_slurm LABEL slurm CLI)
 # Injected faults: a diverging simulation in a trial and in a sweep (docs/reliability.md).
