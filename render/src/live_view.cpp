@@ -31,23 +31,24 @@ std::string visualizerName() {
 }
 
 /// The child of this process running `program` (Simbody forked it and does not say its id),
-/// or -1. /proc/PID/stat's fourth field is the parent's id.
+/// or -1. /proc/PID/stat: "PID (COMM) STATE PPID ...", COMM the program's file name cut to 15
+/// characters (read there, not from /proc/PID/exe, which a child that has ended has no more).
 pid_t findChild(const std::string& program) {
   namespace fs = std::filesystem;
+  const std::string comm = fs::path(program).filename().string().substr(0, 15);
   std::error_code ec;
-  const fs::path target = fs::canonical(program, ec);
   for (const auto& entry : fs::directory_iterator("/proc", ec)) {
     const std::string name = entry.path().filename().string();
     if (name.find_first_not_of("0123456789") != std::string::npos) continue;
     std::ifstream stat(entry.path() / "stat");
     std::string line;
     if (!std::getline(stat, line)) continue;
-    const std::size_t close = line.rfind(')');  // the command name may hold spaces
-    if (close == std::string::npos) continue;
+    const std::size_t open = line.find('('), close = line.rfind(')');  // COMM may hold spaces
+    if (open == std::string::npos || close == std::string::npos || close < open) continue;
     char state = 0;
     long ppid = -1;
     if (std::sscanf(line.c_str() + close + 1, " %c %ld", &state, &ppid) != 2 || ppid != getpid()) continue;
-    if (fs::read_symlink(entry.path() / "exe", ec) == target) return pid_t(std::stol(name));
+    if (line.compare(open + 1, close - open - 1, comm) == 0) return pid_t(std::stol(name));
   }
   return -1;
 }
