@@ -1,7 +1,7 @@
 // duet trial --visualize under Xvfb: Simbody's Visualizer window shows both bodies (the robot's
 // light grey links in the window's left half, the follower's blue shirt and skin in its right
 // half) while the trial runs, the window is gone when duet exits, and the trial folder is the
-// one the same trial writes without the view. Without a display, --visualize is exit 2 with one
+// one the same trial writes without the view, also when the window is closed during the trial. Without a display, --visualize is exit 2 with one
 // line and no folder. Needs Xvfb (Debian's xvfb), ffmpeg's x11grab and simbody-visualizer
 // (libsimbody3.7): a missing one fails the test, naming it.
 
@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <array>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -222,58 +223,121 @@ void expectSameTrialFolder(const fs::path& a, const fs::path& b) {
   EXPECT_EQ(sa, sb);
 }
 
-TEST(Visualize, WindowShowsBothBodiesAndTheOutputsAreAsWithoutIt) {
-  ASSERT_TRUE(haveProgram("Xvfb")) << "Xvfb not found (Debian's xvfb)";
-  ASSERT_TRUE(haveProgram("ffmpeg")) << "ffmpeg not found";
-  TempDir dir("visualize");
-  const Xvfb x(dir.path() / "xvfb.log");
-  ASSERT_FALSE(x.display().empty()) << "Xvfb did not start: " << readText(dir.path() / "xvfb.log");
-  const Image before = screenshot(x.display(), dir.path() / "before.png");
-  ASSERT_EQ(before.width, kScreenW) << "ffmpeg -f x11grab cannot grab " << x.display();
-  ASSERT_FALSE(countBodies(before).window) << "the root window is not black before the trial";
+/// The child of `parent` named `comm` (/proc/PID/stat: "PID (COMM) STATE PPID ..."), or -1.
+pid_t findChild(pid_t parent, const std::string& comm) {
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator("/proc", ec)) {
+    const std::string line = readText(entry.path() / "stat");
+    const std::size_t open = line.find('('), close = line.rfind(')');
+    if (open == std::string::npos || close == std::string::npos || close < open) continue;
+    char state = 0;
+    long ppid = -1;
+    if (std::sscanf(line.c_str() + close + 1, " %c %ld", &state, &ppid) == 2 && ppid == parent &&
+        line.compare(open + 1, close - open - 1, comm) == 0)
+      return pid_t(std::stol(line));
+  }
+  return -1;
+}
 
-  // A quarter of real time: the 1.6-s trial (1 s of stepping and the plan's holds) keeps its
-  // window up for at least 6 s of screenshots.
-  const fs::path with = dir.path() / "with";
-  std::vector<std::string> args = trialArgs(with);
-  args.insert(args.end(), {"--visualize", "--visualize-speed", "0.25"});
-  setenv("DISPLAY", x.display().c_str(), 1);
-  const pid_t duet = spawn(args, dir.path() / "duet.log");
-  unsetenv("DISPLAY");
-  ASSERT_GT(duet, 0);
-  // Screenshots until one shows both bodies, or duet ends: the last one's counts say why not.
-  bool seen = false;
-  WindowCounts last;
+/// What a visualized trial did: its exit, stdout and stderr, whether a screenshot showed both
+/// bodies (and the last screenshot's counts), and the screen once duet had ended.
+struct VisualizedRun {
   int status = 0;
+  std::string log;
+  bool seen = false;
+  WindowCounts last, after;
+};
+
+/// Runs the 1-s trial with --visualize on `display` into `out`, taking screenshots until one
+/// shows both bodies or duet ends. A quarter of real time: the 1.6-s trial (1 s of stepping and
+/// the plan's holds) keeps its window up for at least 6 s of screenshots. With `close_window`,
+/// the visualizer process is ended once both bodies were seen, as closing its window does.
+VisualizedRun runVisualized(const std::string& display, const fs::path& out, const fs::path& scratch,
+                            bool close_window) {
+  VisualizedRun run;
+  std::vector<std::string> args = trialArgs(out);
+  args.insert(args.end(), {"--visualize", "--visualize-speed", "0.25"});
+  setenv("DISPLAY", display.c_str(), 1);
+  const pid_t duet = spawn(args, scratch / "duet.log");
+  unsetenv("DISPLAY");
+  if (duet <= 0) {
+    run.log = "duet did not start";
+    return run;
+  }
   for (;;) {
-    const bool ended = waitpid(duet, &status, WNOHANG) == duet;
-    if (ended || seen) {
-      if (!ended) waitpid(duet, &status, 0);
+    const bool ended = waitpid(duet, &run.status, WNOHANG) == duet;
+    if (ended) break;
+    if (run.seen) {
+      if (close_window) {
+        const pid_t viz = findChild(duet, "simbody-visuali");  // the name cut to 15 characters
+        if (viz > 0) kill(viz, SIGTERM);
+      }
+      waitpid(duet, &run.status, 0);
       break;
     }
-    const fs::path png = dir.path() / "shot.png";
-    last = countBodies(screenshot(x.display(), png));
-    if (showsBothBodies(last)) {
-      seen = true;
+    const fs::path png = scratch / "shot.png";
+    run.last = countBodies(screenshot(display, png));
+    if (showsBothBodies(run.last)) {
+      run.seen = true;
       // Kept beside the test for a look (build/tests/visualize_screenshot.png).
       std::error_code ec;
-      fs::copy_file(png, "visualize_screenshot.png", fs::copy_options::overwrite_existing, ec);
+      if (!close_window) fs::copy_file(png, "visualize_screenshot.png", fs::copy_options::overwrite_existing, ec);
     }
   }
-  const std::string log = readText(dir.path() / "duet.log");
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "duet trial --visualize failed:\n" << log;
-  EXPECT_TRUE(seen) << "no screenshot showed both bodies; the last: " << describe(last) << "\n" << log;
+  run.log = readText(scratch / "duet.log");
+  run.after = countBodies(screenshot(display, scratch / "after.png"));
+  return run;
+}
 
+/// The same trial without the view (and without a display), written once per test process into
+/// DIR/t of a folder that lives as long as the process.
+const fs::path& plainTrial() {
+  static const TempDir dir("visualize_plain");
+  static bool done = false;
+  if (!done) {
+    const std::vector<std::string> args = trialArgs(dir.path() / "t");
+    const auto r = duet::test::runCli({args.begin() + 1, args.end()});
+    EXPECT_EQ(r.code, 0) << r.err;
+    done = true;
+  }
+  return dir.path();
+}
+
+/// Fails the calling test (ASSERT in a void function) unless Xvfb and ffmpeg work on `x`.
+void requireScreen(const Xvfb& x, const fs::path& dir) {
+  ASSERT_TRUE(haveProgram("Xvfb")) << "Xvfb not found (Debian's xvfb)";
+  ASSERT_TRUE(haveProgram("ffmpeg")) << "ffmpeg not found";
+  ASSERT_FALSE(x.display().empty()) << "Xvfb did not start: " << readText(dir / "xvfb.log");
+  const Image before = screenshot(x.display(), dir / "before.png");
+  ASSERT_EQ(before.width, kScreenW) << "ffmpeg -f x11grab cannot grab " << x.display();
+  ASSERT_FALSE(countBodies(before).window) << "the root window is not black before the trial";
+}
+
+TEST(Visualize, WindowShowsBothBodiesAndTheOutputsAreAsWithoutIt) {
+  TempDir dir("visualize");
+  const Xvfb x(dir.path() / "xvfb.log");
+  ASSERT_NO_FATAL_FAILURE(requireScreen(x, dir.path()));
+  const fs::path with = dir.path() / "with";
+  const VisualizedRun run = runVisualized(x.display(), with, dir.path(), false);
+  ASSERT_TRUE(WIFEXITED(run.status) && WEXITSTATUS(run.status) == 0) << "duet trial --visualize failed:\n" << run.log;
+  EXPECT_TRUE(run.seen) << "no screenshot showed both bodies; the last: " << describe(run.last) << "\n" << run.log;
   // The window closed with the trial: the root is black again.
-  const WindowCounts after = countBodies(screenshot(x.display(), dir.path() / "after.png"));
-  EXPECT_FALSE(after.window) << "a window is still up after duet ended: " << describe(after);
-
+  EXPECT_FALSE(run.after.window) << "a window is still up after duet ended: " << describe(run.after);
   // The same trial without the view (and without a display) writes the same folder.
-  const fs::path without = dir.path() / "without";
-  const std::vector<std::string> plain_args = trialArgs(without);
-  const auto plain = duet::test::runCli({plain_args.begin() + 1, plain_args.end()});
-  ASSERT_EQ(plain.code, 0) << plain.err;
-  expectSameTrialFolder(with, without);
+  expectSameTrialFolder(with, plainTrial() / "t");
+}
+
+TEST(Visualize, ClosingTheWindowEndsTheViewNotTheTrial) {
+  TempDir dir("visualize_close");
+  const Xvfb x(dir.path() / "xvfb.log");
+  ASSERT_NO_FATAL_FAILURE(requireScreen(x, dir.path()));
+  const fs::path with = dir.path() / "with";
+  const VisualizedRun run = runVisualized(x.display(), with, dir.path(), true);
+  ASSERT_TRUE(run.seen) << "no screenshot showed both bodies; the last: " << describe(run.last) << "\n" << run.log;
+  ASSERT_TRUE(WIFEXITED(run.status) && WEXITSTATUS(run.status) == 0) << "duet trial --visualize failed:\n" << run.log;
+  EXPECT_NE(run.log.find("live view: the window was closed; the trial ran on"), std::string::npos) << run.log;
+  EXPECT_FALSE(run.after.window) << describe(run.after);
+  expectSameTrialFolder(with, plainTrial() / "t");
 }
 
 TEST(Visualize, WithoutADisplayIsExit2WithOneLineAndNoFolder) {
