@@ -24,6 +24,7 @@ packages=(
   ffmpeg                # H.264 video encoding and ffprobe (render)
   gnuplot-nox           # plots (experiments)
   espeak-ng             # the robot's speech as the video's audio track (render, optional)
+  xvfb                  # an X server for duet trial --visualize's test (ctest label visual)
   slurm-wlm munge       # a one-node Slurm for the slurm-labelled tests (scripts/local-slurm.sh)
   # the hardening stage (docs/reliability.md): clang for libFuzzer, whose runtime
   # (libclang_rt.fuzzer) and the sanitizers' come with libclang-rt-14-dev; ccache for rebuilds
