@@ -4,7 +4,6 @@
 
 #include <gtest/gtest.h>
 #include <unistd.h>
-#include <png.h>
 
 #include <sys/wait.h>
 
@@ -20,6 +19,7 @@
 #include <vector>
 
 #include "support/duet_test_support.h"
+#include "support/png_image.h"
 
 namespace {
 
@@ -46,23 +46,8 @@ std::string readFile(const fs::path& p) {
   return s.str();
 }
 
-struct Image {
-  int width = 0, height = 0;
-  std::vector<std::uint8_t> rgb;
-};
-
-Image readPng(const fs::path& path) {
-  Image im;
-  png_image png{};
-  png.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_file(&png, path.c_str())) return im;
-  png.format = PNG_FORMAT_RGB;
-  im.width = int(png.width);
-  im.height = int(png.height);
-  im.rgb.resize(PNG_IMAGE_SIZE(png));
-  if (!png_image_finish_read(&png, nullptr, im.rgb.data(), 0, nullptr)) im.rgb.clear();
-  return im;
-}
+using duet::test::Image;
+using duet::test::readPng;
 
 /// Pixels of the HW cue arrow's orange (0.95, 0.55, 0.05) under any of the lights, or at less
 /// strength through the hand (3/4): red well above green, almost no blue. Nothing else in the scene

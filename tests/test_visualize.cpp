@@ -7,7 +7,6 @@
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
-#include <png.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -23,6 +22,7 @@
 #include <vector>
 
 #include "support/duet_test_support.h"
+#include "support/png_image.h"
 
 extern char** environ;
 
@@ -36,27 +36,8 @@ using nlohmann::json;
 
 constexpr int kScreenW = 1280, kScreenH = 1024;  // Xvfb's screen, pixels
 
-struct Image {
-  int width = 0, height = 0;
-  std::vector<std::uint8_t> rgb;
-  std::array<std::uint8_t, 3> at(int x, int y) const {
-    const std::size_t i = (std::size_t(y) * std::size_t(width) + std::size_t(x)) * 3;
-    return {rgb[i], rgb[i + 1], rgb[i + 2]};
-  }
-};
-
-Image readPng(const fs::path& path) {
-  Image im;
-  png_image png{};
-  png.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_file(&png, path.c_str())) return im;
-  png.format = PNG_FORMAT_RGB;
-  im.width = int(png.width);
-  im.height = int(png.height);
-  im.rgb.resize(PNG_IMAGE_SIZE(png));
-  if (!png_image_finish_read(&png, nullptr, im.rgb.data(), 0, nullptr)) im.rgb.clear();
-  return im;
-}
+using duet::test::Image;
+using duet::test::readPng;
 
 /// A child process started with posix_spawnp, stdout and stderr to `log`; -1 if it did not start.
 /// Other open descriptors are inherited as they are (Xvfb's -displayfd pipe).
