@@ -1,7 +1,7 @@
 add_executable(duet main.cpp cmd_walk.cpp cmd_render.cpp progress.cpp)
 target_link_libraries(duet PRIVATE duet_experiments duet_human duet_render duet_mujoco_twin CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp)
 duet_warnings(duet)
-target_sources(duet PRIVATE cmd_sweep.cpp cmd_protocol.cpp cmd_status.cpp cmd_plot.cpp cmd_report.cpp cmd_config.cpp)  # experiments commands
+target_sources(duet PRIVATE cmd_sweep.cpp cmd_protocol.cpp cmd_status.cpp cmd_plot.cpp cmd_report.cpp python_child.cpp cmd_config.cpp)  # experiments commands
 
 # duet --version: the project's version and the commit the build was configured from
 # (`git describe --always --dirty` at configure time; "unknown" without git or outside a
@@ -20,7 +20,7 @@ endif()
 set_property(SOURCE main.cpp APPEND PROPERTY COMPILE_DEFINITIONS
              DUET_VERSION="${PROJECT_VERSION}" DUET_GIT_COMMIT="${DUET_GIT_COMMIT}")
 
-# duet report runs python/duet_analysis with the interpreter found here: Debian's, where the
+# duet report and duet plot run python/duet_analysis (python_child.cpp) with the interpreter found here: Debian's, where the
 # analysis's packages install (python/README.md), before whatever python3 comes first on PATH;
 # -DPython3_EXECUTABLE=... chooses another. The package is read from the source tree, else from
 # its installed copy.

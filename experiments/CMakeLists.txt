@@ -30,8 +30,7 @@ add_library(duet_experiments
   src/slurm_status.cpp
   src/protocol.cpp
   src/protocol_population.cpp
-  src/questionnaire.cpp
-  src/plot.cpp)
+  src/questionnaire.cpp)
 add_library(duet::experiments ALIAS duet_experiments)
 target_include_directories(duet_experiments PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -68,7 +68,7 @@ duet_test(test_metrics_sim LABEL sim)
 duet_test(test_render_scene LABEL sim LIBS duet_render)
 
 # The executable end to end: bad input, the follower's model export, sweeps, the protocol,
-# plots and rendering (ffmpeg, ffprobe).
+# plots (python/duet_analysis) and rendering (ffmpeg, ffprobe).
 duet_test(test_bad_input LABEL cli CLI LIBS nlohmann_json::nlohmann_json)
 duet_test(test_human_body LABEL cli CLI)
 duet_test(test_sweep LABEL cli CLI)

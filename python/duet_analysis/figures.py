@@ -39,7 +39,7 @@ def _block_edges(trials: List[Dict]) -> List[float]:
     return edges
 
 
-def ratings_by_trial(res: Dict, out_dir: str) -> List[str]:
+def draw_ratings_by_trial(res: Dict) -> Figure:
     """Per trial: mean comfort, confidence and P with SD bars and bootstrap 95% CIs."""
     d = res["descriptives"]
     x = np.arange(len(d))
@@ -65,10 +65,10 @@ def ratings_by_trial(res: Dict, out_dir: str) -> List[str]:
     axes[0].set_title(f"Ratings and preference per trial ({res['subjects']} virtual participants)")
     axes[-1].set_xticks(x)
     axes[-1].set_xticklabels([r["label"] for r in d], rotation=45, ha="right")
-    return _save(fig, out_dir, "ratings_by_trial")
+    return fig
 
 
-def picks_by_position(res: Dict, proto, out_dir: str) -> List[str]:
+def draw_picks_by_position(res: Dict, proto) -> Figure:
     """Mean best and worst pick weight at each position within its block."""
     t = proto.trials
     blocks = [b for b in sorted(t["block"].unique()) if t.loc[t["block"] == b, "trial"].nunique() > 1]
@@ -88,10 +88,10 @@ def picks_by_position(res: Dict, proto, out_dir: str) -> List[str]:
         axes[0].set_ylabel("mean pick weight")
         axes[0].legend(fontsize=7)
     fig.suptitle("Best/worst picks by trial position (weights 1/n; the block's final picks)")
-    return _save(fig, out_dir, "picks_by_position")
+    return fig
 
 
-def background_heatmaps(res: Dict, out_dir: str) -> List[str]:
+def draw_background_heatmaps(res: Dict) -> Figure:
     """Mean comfort, confidence and P per dance (robot) experience level x trial."""
     h = res["heatmaps"]
     fig = Figure(figsize=(11, 7), layout="constrained")
@@ -115,7 +115,20 @@ def background_heatmaps(res: Dict, out_dir: str) -> List[str]:
                 ax.set_ylabel(f"{f.split('_')[0]} level (1-5)")
     fig.colorbar(im, ax=axes, shrink=0.6, label="mean (1-5)")
     fig.suptitle("Background x trial: mean ratings and P per experience level (blank: no participant)")
-    return _save(fig, out_dir, "background_heatmaps")
+    return fig
+
+
+# The report's names: each draws its figure and writes it as out_dir/NAME.png and NAME.pdf.
+def ratings_by_trial(res: Dict, out_dir: str) -> List[str]:
+    return _save(draw_ratings_by_trial(res), out_dir, "ratings_by_trial")
+
+
+def picks_by_position(res: Dict, proto, out_dir: str) -> List[str]:
+    return _save(draw_picks_by_position(res, proto), out_dir, "picks_by_position")
+
+
+def background_heatmaps(res: Dict, out_dir: str) -> List[str]:
+    return _save(draw_background_heatmaps(res), out_dir, "background_heatmaps")
 
 
 def write_figures(res: Dict, proto, out_dir: str) -> List[str]:
