@@ -23,6 +23,7 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import sys
 from dataclasses import dataclass, field
 from typing import Callable, Dict, Iterable, List, Optional
 
@@ -528,7 +529,7 @@ def figure_specs(kind: str, data) -> List[FigureSpec]:
             for n in ("protocol_signals", "ratings_by_trial", "picks_by_position", "background_heatmaps")]
 
 
-SCRIPT = '''#!/usr/bin/env python3
+SCRIPT = '''#!{python}
 """{name}: {doc}
 
 Drawn by `duet plot` (docs/figures.md). Edit and run `python3 {name}.py` to redraw {name}.png and
@@ -563,7 +564,7 @@ def script_text(spec: FigureSpec, data_rel: str) -> str:
     doc = " ".join(doc.split())
     package = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     args = "".join(f", {a!r}" for a in spec.args)
-    return SCRIPT.format(name=spec.name, doc=doc, package=package, data=data_rel, loader=spec.loader,
+    return SCRIPT.format(python=sys.executable or "/usr/bin/python3", name=spec.name, doc=doc, package=package, data=data_rel, loader=spec.loader,
                          function=spec.function, args=args)
 
 
