@@ -307,3 +307,18 @@ def test_bad_input_one_line_exit_2_nothing_written(duet_outputs, tmp_path, capsy
     assert sorted(os.listdir(broken)) == before
     assert plot_main(["--out", str(tmp_path / "o"), "--", str(broken)]) == 2
     assert not (tmp_path / "o").exists()
+
+
+def test_real_protocol_folder(duet_outputs, tmp_path, capsys):
+    """The C++ protocol's signals.csv (not the fixture's imitation): one bar per signal set."""
+    sig = read_csv(os.path.join(duet_outputs["protocol"], "signals.csv"))
+    pf = plots.load_protocol_folder(duet_outputs["protocol"])
+    with plots.style():
+        fig = plots.protocol_signals(pf)
+    assert_same([p.get_height() for p in fig.axes[0].patches if p.get_gid() == "comfort_mean"],
+                column(sig, "comfort_mean"))
+    out = tmp_path / "figs"
+    assert plot_main(["--out", str(out), "--", duet_outputs["protocol"]]) == 0
+    assert len(capsys.readouterr().out.split()) == 12  # 4 figures x (PNG, PDF, script)
+    with open(out / "protocol_signals.py") as f:  # the interpreter that drew it, for ./NAME.py
+        assert f.readline() == f"#!{sys.executable}\n"
