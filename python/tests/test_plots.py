@@ -195,6 +195,14 @@ def test_sweep_heatmap_over_two_keys_with_colour_bar(sweep2):
             assert_same(img[i, j], want[(y, x)], err_msg=str((x, y)))
     assert ax.get_xlabel() == "signal.f_d (N)" and ax.get_ylabel() == "signal.delta_d (m)"
     assert cbar.get_ylabel() == f"{metric} (m/s^3)"
+    # A 1-s trial's metrics are alike at every point; the point number is not: each cell holds its own.
+    with plots.style():
+        img = plots.sweep_heatmap(sweep, "point").axes[0].get_images()[0].get_array()
+    points = {(float(r["signal.delta_d"]), float(r["signal.f_d"])): int(r["point"]) for r in rows}
+    assert sorted(points.values()) == [0, 1, 2, 3]
+    for i, y in enumerate(ys):
+        for j, x in enumerate(xs):
+            assert img[i, j] == points[(y, x)], (x, y)
     assert "heatmap_" + metric in [s.name for s in plots.figure_specs("sweep", sweep)]
 
 
