@@ -9,6 +9,9 @@
     res = da.analyse(proto)                          # a JSON-able dict of every table
     da.write_report(proto, "/tmp/proto")             # report.md, report.json, figures
 
+    import duet_analysis.plots as plots              # duet plot's figures (docs/figures.md)
+    fig = plots.hand_forces(trial)                   # a matplotlib Figure; plots.save(fig, dir, name)
+
 The statistics are scipy's and statsmodels' (no hand-written distributions); see README.md.
 """
 

@@ -592,6 +592,8 @@ def plot_folder(directory: str, out_dir: Optional[str] = None, data_rel: Optiona
         data = LOADERS[loader](directory)
         specs = figure_specs(kind, data)
         drawn = [(spec, spec.draw(data)) for spec in specs]
+        if os.path.isdir(out_dir) and not os.access(out_dir, os.W_OK | os.X_OK):
+            raise AnalysisInputError(f"{out_dir}: not writable")
         os.makedirs(out_dir, exist_ok=True)
         for spec, fig in drawn:
             written += save(fig, out_dir, spec.name)
