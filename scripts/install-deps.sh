@@ -22,7 +22,6 @@ packages=(
   libpng-dev            # PNG frames (render)
   libfreetype-dev fonts-dejavu-core  # overlay text (render)
   ffmpeg                # H.264 video encoding and ffprobe (render)
-  gnuplot-nox           # plots (experiments)
   espeak-ng             # the robot's speech as the video's audio track (render, optional)
   xvfb                  # an X server for duet trial --visualize's test (ctest label visual)
   slurm-wlm munge       # a one-node Slurm for the slurm-labelled tests (scripts/local-slurm.sh)
