@@ -300,7 +300,7 @@ struct BenchOptions {
 };
 
 void addBenchCommand(CLI::App& app, duet::cli::CommandList& list, ModelOptions& model_options) {
-  auto* cmd = app.add_subcommand("bench", "print the benchmark figures of README.md");
+  auto* cmd = app.add_subcommand("bench", "the benchmark: duet and MuJoCo side by side, as ratios (docs/performance.md)");
   addModelOptions(cmd, model_options);
   auto o = std::make_shared<BenchOptions>();
   cmd->add_option("--duration", o->standing_s, "simulated seconds of standing")->capture_default_str();

@@ -1,27 +1,25 @@
 #!/usr/bin/env bash
-# Builds duet's libFuzzer harnesses (tests/fuzz/, -DDUET_FUZZ=ON with clang, in build-fuzz/)
+# Builds duet's libFuzzer harnesses (tests/fuzz/, in the instrumented tree build-hardening/ that
+# scripts/hardening-configure.sh configures)
 # and runs each for SECONDS (default 20) from its seed corpus, tests/fuzz/corpus/<name>/.
 # Fails if any harness finds a crash, an escaped exception other than duet::InputError, a
 # sanitizer report (ASan + UBSan), or an input that takes longer than 2 s (a hang).
 # New inputs the run finds go to a scratch corpus, not the repository's; a crashing input is
-# written to build-fuzz/findings/<name>/ and named in the output.
+# written to build-hardening/findings/<name>/ and named in the output.
 # Usage: scripts/fuzz.sh [SECONDS] [HARNESS...]     (default: every harness)
-# Env:   DUET_FUZZ_BUILD (build-fuzz), DUET_JOBS (2), DUET_FUZZ_NICE (0: nice level of the runs)
+# Env:   DUET_FUZZ_BUILD (build-hardening), DUET_JOBS (2), DUET_FUZZ_NICE (0: nice level of the runs)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-20}
 shift || true
-build=${DUET_FUZZ_BUILD:-build-fuzz}
+build=${DUET_FUZZ_BUILD:-build-hardening}
 jobs=${DUET_JOBS:-2}
 harnesses=("$@")
 [ ${#harnesses[@]} -gt 0 ] || harnesses=(urdf config footsteps grid sweep_json metrics_json)
 
-launcher=()
-# ccache hits across clones and worktrees when paths are taken relative to the checkout.
-export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
-command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDUET_FUZZ=ON -DDUET_BUILD_TESTS=OFF \
-      -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ "${launcher[@]}" >/dev/null
+hardening_build=$build
+# shellcheck source=hardening-configure.sh
+source scripts/hardening-configure.sh
 cmake --build "$build" -j"$jobs" --target "${harnesses[@]/#/fuzz_}"
 
 # Leaks are reported by the readers' own tests under scripts/sanitize-check.sh; here an input

@@ -1,23 +1,19 @@
 #!/usr/bin/env bash
-# ASan + UBSan check (docs/reliability.md): configures build-asan/ with
-# -DDUET_SANITIZE=address,undefined, builds duet and the unit tests, runs `ctest -L unit` and one
-# short coupled trial, and fails on any sanitizer report. UBSan aborts on its first report
+# ASan + UBSan check (docs/reliability.md): configures build-hardening/ (clang, ASan + UBSan:
+# scripts/hardening-configure.sh, the tree scripts/fuzz.sh also uses), builds duet and the unit
+# tests, runs `ctest -L unit` and one short coupled trial, and fails on any sanitizer report. UBSan aborts on its first report
 # (-fno-sanitize-recover); ASan and LeakSanitizer exit non-zero; both also write to the log,
 # which is searched so that a report swallowed by a test's own exit code still fails.
 # Suppressions (third-party libraries only, each with its reason): tests/sanitize/*.supp.
-# Usage: scripts/sanitize-check.sh [BUILD_DIR]   (default build-asan)
+# Usage: scripts/sanitize-check.sh [BUILD_DIR]   (default build-hardening)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
-build=${1:-build-asan}
+hardening_build=${1:-build-hardening}
+build=$hardening_build
 jobs=${DUET_JOBS:-2}
-
-launcher=()
-# ccache hits across clones and worktrees when paths are taken relative to the checkout.
-export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
-command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDUET_SANITIZE=address,undefined \
-      "${launcher[@]}" >/dev/null
+# shellcheck source=hardening-configure.sh
+source scripts/hardening-configure.sh
 # The unit-labelled tests and the CLI; the sim/cli suites are the normal build's job.
 unit_tests=$(sed -n 's/^duet_test(\(test_[a-z_]*\) LABEL unit.*/\1/p' tests/CMakeLists.txt)
 # shellcheck disable=SC2086
