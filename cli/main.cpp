@@ -1,9 +1,11 @@
-// duet: the command line. Exit codes: 0 success, 1 runtime failure, 2 bad input.
+// duet: the command line. Exit codes: 0 success, 1 runtime failure (a full disk too), 2 bad input,
+// 130 / 143 interrupted by SIGINT / SIGTERM (docs/reliability.md).
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -18,6 +20,7 @@
 #include "duet/experiments/bench.h"
 #include "duet/mujoco_twin/twin.h"
 #include "duet/experiments/config.h"
+#include "duet/experiments/interrupt.h"
 #include "duet/experiments/metrics.h"
 #include "duet/experiments/provenance.h"
 #include "duet/experiments/standing.h"
@@ -335,7 +338,16 @@ int runGiven(const duet::cli::CommandList& commands) {
   } catch (const duet::InputError& e) {
     std::cerr << "duet: " << e.what() << "\n";
     return 2;
+  } catch (const duet::experiments::Interrupted& e) {  // SIGINT/SIGTERM: what is kept, how to resume
+    std::cerr << "duet: " << e.what() << "\n";
+    return e.exitCode();
   } catch (const duet::coupling::SimulationDiverged& e) {  // a run that failed, not a bug of duet's
+    std::cerr << "duet: " << e.what() << "\n";
+    return 1;
+  } catch (const duet::OutputError& e) {  // a full disk: the file and the reason
+    std::cerr << "duet: " << e.what() << "\n";
+    return 1;
+  } catch (const std::filesystem::filesystem_error& e) {  // the same met by std::filesystem
     std::cerr << "duet: " << e.what() << "\n";
     return 1;
   } catch (const std::exception& e) {

@@ -31,7 +31,8 @@ add_library(duet_experiments
   src/protocol.cpp
   src/protocol_population.cpp
   src/questionnaire.cpp
-  src/plot.cpp)
+  src/plot.cpp
+  src/interrupt.cpp)
 add_library(duet::experiments ALIAS duet_experiments)
 target_include_directories(duet_experiments PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -80,6 +80,8 @@ duet_test(test_render_cli LABEL cli CLI LIBS PkgConfig::DUET_TEST_LIBPNG nlohman
 duet_test(test_slurm LABEL slurm CLI)
 # Injected faults: a diverging simulation in a trial and in a sweep (docs/reliability.md).
 duet_test(test_faults LABEL cli CLI)
+# Interrupted runs (SIGINT, SIGTERM) and a full disk (a small tmpfs: root) (docs/reliability.md).
+duet_test(test_interrupt LABEL cli CLI)
 
 # A downstream project finds the installed package and links against it.
 add_test(NAME install_and_consume

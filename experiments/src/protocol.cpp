@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "duet/experiments/config.h"
+#include "duet/experiments/interrupt.h"
 #include "duet/experiments/questionnaire.h"
 #include "duet/experiments/sweep.h"
 #include "duet/experiments/trial_folder.h"
@@ -308,16 +309,26 @@ ProtocolResult prepareProtocol(const ProtocolSpec& spec) { return prepare(spec, 
 
 ProtocolResult runProtocol(std::shared_ptr<const robot::RobotModel> model, const ProtocolSpec& spec,
                            const std::function<void(int, int, int)>& progress) {
+  const InterruptScope interrupts;  // from here a signal unwinds: temporaries removed, lock released
   Prepared p = prepare(spec, spec.merge_only ? FolderLock::Mode::shared : lockModeFor(spec.shard));
   ProtocolResult& res = p.res;
   const fs::path dir(spec.out);
   removeStaleTemporaries(spec.out);  // a killed table write's
   removeStaleTemporaries((dir / "runs").string());  // killed trials' folders
-  runTrials(model, p.plan.runs, dir, spec, res, progress);
+  try {
+    runTrials(model, p.plan.runs, dir, spec, res, progress);
+  } catch (const Interrupted& e) {
+    removeStaleTemporaries((dir / "runs").string());
+    int finished = 0;
+    for (const auto& r : p.plan.runs) finished += fs::exists(dir / "runs" / r.name / "metrics.json");
+    throw Interrupted(e.signal(), std::to_string(finished) + " of " + std::to_string(p.plan.runs.size()) +
+                                      " distinct trials finished; run the same command again to resume");
+  }
   removeStaleTemporaries((dir / "runs").string());  // a killed run's child may have outlived the first look
   for (const auto& r : p.plan.runs)
     if (!fs::exists(dir / "runs" / r.name / "metrics.json")) res.missing.push_back(r.name);
   if (!res.complete()) return res;  // the tables need every participant's every trial
+  throwIfInterrupted();  // a signal after the last trial: the tables are the rerun's
   res.rows = answerAll(res.participants, p.plan, readRunOutcomes(dir, p.plan.runs), spec, res.sessions);
   res.signals = summariseSignals(res.rows, int(res.participants.size()));
   writeSharedFile((dir / "trials.csv").string(), formatTrialsCsv(res.rows));

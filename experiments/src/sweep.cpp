@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "duet/experiments/config.h"
+#include "duet/experiments/interrupt.h"
 #include "duet/experiments/trial_folder.h"
 #include "duet/input_error.h"
 #include "duet/io.h"
@@ -22,6 +23,13 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string formatValue(double v) { return formatSignificant(v, kGridDigits); }
+
+/// The points of DIR with their metrics.json: finished.
+int countFinished(const fs::path& dir, const std::vector<SweepPoint>& points) {
+  int n = 0;
+  for (const auto& pt : points) n += fs::exists(dir / pt.name / "metrics.json");
+  return n;
+}
 
 }  // namespace
 
@@ -141,6 +149,7 @@ std::vector<SweepPoint> prepareSweep(const SweepSpec& spec) {
 SweepReport runSweep(std::shared_ptr<const robot::RobotModel> model, const SweepSpec& spec,
                      const std::function<void(int, int, int)>& progress) {
   if (spec.out.empty()) throw InputError("--out: an output directory is required");
+  const InterruptScope interrupts;  // from here a signal unwinds: temporaries removed, lock released
   const std::vector<SweepPoint> points = expandSweep(spec);
   const fs::path dir(spec.out);
   createOutputFolder(spec.out);
@@ -176,11 +185,19 @@ SweepReport runSweep(std::shared_ptr<const robot::RobotModel> model, const Sweep
       return 0;
     });
   }
-  const auto status = runInChildren(tasks, spec.jobs, progress);
+  std::vector<int> status;
+  try {
+    status = runInChildren(tasks, spec.jobs, progress);
+  } catch (const Interrupted& e) {  // sweep.csv stays as it was; the rerun writes it
+    removeStaleTemporaries(spec.out);
+    throw Interrupted(e.signal(), std::to_string(countFinished(dir, points)) + " of " + std::to_string(points.size()) +
+                                      " points finished; run the same command again to resume");
+  }
   for (int s : status) (s == 0 ? rep.ran : rep.failed)++;
   for (std::size_t t = 0; t < status.size(); ++t)  // the failed points by name
     if (status[t] != 0) std::cerr << "duet: sweep: " << task_names[t] << " failed (exit " << status[t] << "); no folder\n";
   removeStaleTemporaries(spec.out);  // again: a killed run's child may have outlived the first look
+  throwIfInterrupted();  // a signal after the last point: the table is the rerun's
   writeSweepCsv(spec.out, points);
   for (const auto& pt : points) {
     if (fs::exists(dir / pt.name / "metrics.json")) ++rep.finished;

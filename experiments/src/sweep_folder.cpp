@@ -17,16 +17,55 @@
 #include <map>
 #include <sstream>
 
+#include "duet/experiments/interrupt.h"
 #include "duet/experiments/slurm.h"
 #include "duet/experiments/sweep.h"
 #include "duet/input_error.h"
+#include "duet/io.h"
 
 namespace duet::experiments {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+/// Passes `sig` on to every running child (again after the handler did: a child forked just
+/// before it may have missed it; a repeated signal only sets the child's flag again).
+void forwardSignal(const std::map<pid_t, std::size_t>& running, int sig) {
+  for (const auto& [pid, task] : running) kill(pid, sig);
+}
+
+/// The forked child's part: runs the task and exits with its code, never returning.
+[[noreturn]] void runChild(const std::function<int()>& task) {
+  becomeWorker();
+  int code = 1;
+  try {
+    code = task();
+  } catch (const Interrupted& e) {  // the parent prints the one line
+    code = e.exitCode();
+  } catch (const InputError& e) {
+    std::cerr << "duet: " << e.what() << "\n";
+    code = 2;
+  } catch (const OutputError& e) {  // a full disk: the file and the reason
+    std::cerr << "duet: " << e.what() << "\n";
+    code = 1;
+  } catch (const fs::filesystem_error& e) {  // the same from std::filesystem (a folder)
+    std::cerr << "duet: " << e.what() << "\n";
+    code = 1;
+  } catch (const std::exception& e) {
+    std::cerr << "duet: internal error: " << e.what() << "\n";
+    code = 1;
+  }
+  std::cout.flush();
+  std::cerr.flush();
+  _exit(code);
+}
+
+}  // namespace
+
 std::vector<int> runInChildren(const std::vector<std::function<int()>>& tasks, int jobs,
                                const std::function<void(int, int, int)>& progress) {
+  const InterruptScope interrupts;
   jobs = std::max(1, jobs);
   std::vector<int> status(tasks.size(), -1);
   std::map<pid_t, std::size_t> running;
@@ -37,8 +76,10 @@ std::vector<int> runInChildren(const std::vector<std::function<int()>>& tasks, i
     if (progress) progress(done, int(tasks.size()), int(running.size()));
   };
   report();
-  while (next < tasks.size() || !running.empty()) {
-    while (next < tasks.size() && int(running.size()) < jobs) {
+  // After a signal: start nothing more, wait for the running children (they stop at their next
+  // control period, removing their temporaries), then throw.
+  while ((next < tasks.size() && !interruptSignal()) || !running.empty()) {
+    while (next < tasks.size() && int(running.size()) < jobs && !interruptSignal()) {
       std::cout.flush();
       std::cerr.flush();
       const pid_t pid = fork();
@@ -46,36 +87,31 @@ std::vector<int> runInChildren(const std::vector<std::function<int()>>& tasks, i
       if (pid == 0) {
         prctl(PR_SET_PDEATHSIG, SIGKILL);
         if (getppid() != parent) _exit(1);  // the parent died before prctl
-        int code = 1;
-        try {
-          code = tasks[next]();
-        } catch (const InputError& e) {
-          std::cerr << "duet: " << e.what() << "\n";
-          code = 2;
-        } catch (const std::exception& e) {
-          std::cerr << "duet: internal error: " << e.what() << "\n";
-          code = 1;
-        }
-        std::cout.flush();
-        std::cerr.flush();
-        _exit(code);
+        runChild(tasks[next]);
       }
       running[pid] = next++;
+      registerChild(pid);
+      if (const int sig = interruptSignal()) kill(pid, sig);  // came before registerChild
       report();
     }
+    if (running.empty()) continue;
     int ws = 0;
     const pid_t pid = waitpid(-1, &ws, 0);
     if (pid < 0) {
       if (errno == EINTR) continue;
-      throw std::runtime_error("waitpid failed");
+      throw std::runtime_error(std::string("waitpid failed: ") + std::strerror(errno));
     }
+    if (const int sig = interruptSignal()) forwardSignal(running, sig);
     const auto it = running.find(pid);
     if (it == running.end()) continue;
+    unregisterChild(pid);
     status[it->second] = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + (WIFSIGNALED(ws) ? WTERMSIG(ws) : 0);
     running.erase(it);
+    if (interruptSignal()) continue;  // a stopped child is not a task done
     ++done;
     report();
   }
+  throwIfInterrupted();
   return status;
 }
 
@@ -171,24 +207,15 @@ bool writeDirectoryAtomically(const std::string& dir, const std::function<void(c
   if (ec) {
     fs::remove_all(tmp, ec);
     if (fs::exists(target)) return false;
-    throw std::runtime_error("cannot rename " + tmp.string() + " to " + target.string());
+    throw OutputError("cannot rename " + tmp.string() + " to " + target.string() + ": " + ec.message());
   }
   return true;
 }
 
 void writeSharedFile(const std::string& path, const std::string& text) {
   const std::string tmp = temporaryName(path);
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out.flush()) {
-      out.close();
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw std::runtime_error("cannot write " + tmp);
-    }
-  }
-  fs::rename(tmp, path);
+  writeWholeFile(tmp, text);
+  renameOrRemove(tmp, path);
 }
 
 FolderLock::Mode lockModeFor(const Shard& shard) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 
+#include "duet/experiments/interrupt.h"
 #include "duet/input_error.h"
 #include "follower_recorder.h"
 #include "robot_recorder.h"
@@ -242,6 +243,7 @@ TrialResult runTrial(std::shared_ptr<const robot::RobotModel> model, const Trial
   long frames = 0;
   const auto start = std::chrono::steady_clock::now();
   for (long k = 0; k < ticks && !r.fell && !r.follower.fell && sim.time() < run.wc->plan().endTime(); ++k) {
+    throwIfInterrupted();  // SIGINT/SIGTERM (interrupt.h): stop within one control period
     applyForces(sim, p.forces, sim.time(), run.active_forces);
     sim.advance([&](const robot::RobotSensors& sensors) { run.control(sensors, k % sample_every == 0); });
     // Frame n shows time n / fps; a tick ends on it when it is within half a tick.

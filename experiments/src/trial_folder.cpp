@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "duet/experiments/interrupt.h"
 #include "duet/input_error.h"
 #include "duet/io.h"
 
@@ -63,11 +64,16 @@ void replaceFolder(const std::string& dir, bool force, const std::function<void(
   const fs::path at = folderPath(dir);
   const fs::path name = at.filename();
   const fs::path tmp = at.parent_path() / ("." + name.string() + ".tmp." + std::to_string(getpid()));
+  const InterruptScope interrupts;  // a signal stops the run, which removes tmp below
   std::error_code ec;
   fs::remove_all(tmp, ec);
   fs::create_directories(tmp);
   try {
     fill(tmp.string());
+    throwIfInterrupted();  // one that came after the simulation: nothing half-done is kept
+  } catch (const Interrupted& e) {
+    fs::remove_all(tmp, ec);
+    throw Interrupted(e.signal(), "nothing written to " + dir + "; run the same command again");
   } catch (...) {
     fs::remove_all(tmp, ec);
     throw;
@@ -92,8 +98,8 @@ void replaceFolder(const std::string& dir, bool force, const std::function<void(
   }
   fs::rename(tmp, at, ec);  // onto an absent or empty directory
   if (ec) {
-    fs::remove_all(tmp);
-    throw std::runtime_error("cannot rename " + tmp.string() + " to " + at.string() + ": " + ec.message());
+    fs::remove_all(tmp, ec);
+    throw OutputError("cannot rename " + tmp.string() + " to " + at.string() + ": " + ec.message());
   }
 }
 

@@ -2,8 +2,13 @@
 // Text files and numbers as every output of duet writes and reads them: one place for the
 // atomic write, the CSV field, the number parser and the number formats.
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -52,23 +57,58 @@ inline double parseNumber(const std::string& what, const std::string& text) {
   return v;
 }
 
+/// A file that could not be written: a full disk (ENOSPC), a short write, a failed close or
+/// rename. what() is one line naming the file and the system's reason, e.g.
+/// "cannot write /out/.trial.tmp.7/timeseries.csv: No space left on device". A run that meets
+/// one exits 1 (a runtime failure, docs/reliability.md "Disk full").
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Writes all of `text` to `path` (created or truncated) with write(2), repeated after a short
+/// write, and closes it, checking each step (NFS reports some errors at close only). A failure
+/// removes the partial file. @throws OutputError naming `path` and the errno text.
+inline void writeWholeFile(const std::filesystem::path& path, const std::string& text) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw OutputError("cannot write " + path.string() + ": " + std::strerror(errno));
+  const char* p = text.data();
+  std::size_t left = text.size();
+  int err = 0;
+  while (left > 0 && err == 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      err = n < 0 ? errno : ENOSPC;  // 0 bytes written for a non-empty buffer: no room
+      break;
+    }
+    p += n;
+    left -= std::size_t(n);
+  }
+  if (::close(fd) != 0 && err == 0 && errno != EINTR) err = errno;
+  if (err != 0) {
+    ::unlink(path.c_str());
+    throw OutputError("cannot write " + path.string() + ": " + std::strerror(err));
+  }
+}
+
+/// Renames `from` onto `to`; on failure removes `from`. @throws OutputError naming both.
+inline void renameOrRemove(const std::filesystem::path& from, const std::filesystem::path& to) {
+  std::error_code ec;
+  std::filesystem::rename(from, to, ec);
+  if (!ec) return;
+  std::error_code ignored;
+  std::filesystem::remove_all(from, ignored);
+  throw OutputError("cannot rename " + from.string() + " to " + to.string() + ": " + ec.message());
+}
+
 /// Writes `text` to a hidden sibling (".NAME.tmp") and renames it onto `path`, so that a reader
-/// never sees a partial file and a failed write leaves none behind.
-/// @throws std::runtime_error naming the file if it cannot be written.
+/// never sees a partial file and a failed write leaves none behind (`path` stays as it was).
+/// @throws OutputError naming the file and the reason (writeWholeFile).
 inline void writeFileAtomically(const std::filesystem::path& path, const std::string& text) {
   const std::filesystem::path tmp = path.parent_path() / ("." + path.filename().string() + ".tmp");
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-    out << text;
-    if (!out.flush()) {
-      out.close();
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw std::runtime_error("cannot write " + tmp.string());
-    }
-  }
-  std::filesystem::rename(tmp, path);
+  writeWholeFile(tmp, text);
+  renameOrRemove(tmp, path);
 }
 
 /// The whole file as text ("" if it cannot be read).

@@ -34,9 +34,12 @@ struct Shard {
 Shard parseShard(const std::string& spec);
 
 /// Runs tasks in forked child processes, at most `jobs` at once (the parent only waits). A
-/// child's return value is its exit status; an exception in it exits 1 (2 for InputError). The
-/// children die with the parent (PR_SET_PDEATHSIG). `progress(done, total, running)` after each
-/// change. Returns the exit statuses in task order.
+/// child's return value is its exit status; an exception in it exits 1 (2 for InputError; an
+/// OutputError, a full disk, prints its one line and exits 1). The children die with the parent
+/// (PR_SET_PDEATHSIG). `progress(done, total, running)` after each change. Returns the exit
+/// statuses in task order. Inside an InterruptScope (interrupt.h): on SIGINT or SIGTERM it starts
+/// no more tasks, passes the signal on to the running children, waits for them (a child's trial
+/// stops at its next control period and removes its temporary) and throws Interrupted.
 std::vector<int> runInChildren(const std::vector<std::function<int()>>& tasks, int jobs,
                                const std::function<void(int, int, int)>& progress = {});
 
@@ -47,6 +50,7 @@ bool writeDirectoryAtomically(const std::string& dir, const std::function<void(c
 
 /// Writes `path` through a temporary named temporaryName(path) and a rename, so that concurrent
 /// writers of the same table (array tasks) each replace it whole and never share a temporary.
+/// @throws OutputError (io.h) naming the file and the reason; `path` stays as it was.
 void writeSharedFile(const std::string& path, const std::string& text);
 
 /// The owner of a temporary file or folder, recorded in its name: ".NAME.tmp~HOST~PID~JOB"
