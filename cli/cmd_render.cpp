@@ -19,6 +19,7 @@
 #include "command.h"
 #include "trial_options.h"
 #include "duet/experiments/config.h"
+#include "duet/experiments/interrupt.h"
 #include "duet/experiments/trial.h"
 #include "duet/experiments/trial_folder.h"
 #include "duet/input_error.h"
@@ -308,6 +309,7 @@ double encodeVideo(render::Renderer& renderer, const render::Recording& rec, con
   ProgressLine progress("render", !quiet);
   render::VideoWriter writer((dir / "video.mp4").string(), video);
   for (std::size_t i = 0; i < rec.frames.size(); ++i) {
+    experiments::throwIfInterrupted();  // SIGINT/SIGTERM: the temporary folder goes (replaceFolder)
     const render::Frame& f = rec.frames[i];
     renderer.draw(rec, f, render::placeCamera(view, rec, f));
     const auto& rgb = renderer.readRgb();

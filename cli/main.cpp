@@ -344,7 +344,7 @@ int runGiven(const duet::cli::CommandList& commands) {
   } catch (const duet::coupling::SimulationDiverged& e) {  // a run that failed, not a bug of duet's
     std::cerr << "duet: " << e.what() << "\n";
     return 1;
-  } catch (const duet::OutputError& e) {  // a full disk: the file and the reason
+  } catch (const duet::RunFailure& e) {  // a full disk (the file and the reason), a failed trial
     std::cerr << "duet: " << e.what() << "\n";
     return 1;
   } catch (const std::filesystem::filesystem_error& e) {  // the same met by std::filesystem

@@ -78,8 +78,8 @@ RunPlan planRuns(const ProtocolSpec& spec, const std::vector<Participant>& parti
 }
 
 /// Runs the shard's unfinished trials into DIR/runs/NAME in child processes, each folder
-/// appearing atomically. @throws InputError or std::runtime_error naming the first trial that
-/// failed, after every other has run.
+/// appearing atomically. @throws InputError or RunFailure naming the first trial that failed,
+/// after every other has run (each failed trial's child printed its own line); Interrupted.
 void runTrials(const std::shared_ptr<const robot::RobotModel>& model, const std::vector<Run>& runs,
                const fs::path& dir, const ProtocolSpec& spec, ProtocolResult& res,
                const std::function<void(int, int, int)>& progress) {
@@ -104,7 +104,7 @@ void runTrials(const std::shared_ptr<const robot::RobotModel>& model, const std:
   for (std::size_t k = 0; k < status.size(); ++k) {
     const std::string& name = runs[which[k]].name;
     if (status[k] == 2) throw InputError("trial " + name + ": bad input (see above)");
-    if (status[k] != 0) throw std::runtime_error("trial " + name + " failed (exit " + std::to_string(status[k]) + ")");
+    if (status[k] != 0) throw RunFailure("trial " + name + " failed (exit " + std::to_string(status[k]) + "; see above)");
   }
 }
 

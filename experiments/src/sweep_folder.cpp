@@ -46,7 +46,7 @@ void forwardSignal(const std::map<pid_t, std::size_t>& running, int sig) {
   } catch (const InputError& e) {
     std::cerr << "duet: " << e.what() << "\n";
     code = 2;
-  } catch (const OutputError& e) {  // a full disk: the file and the reason
+  } catch (const RunFailure& e) {  // a full disk: the file and the reason
     std::cerr << "duet: " << e.what() << "\n";
     code = 1;
   } catch (const fs::filesystem_error& e) {  // the same from std::filesystem (a folder)

@@ -71,11 +71,11 @@ void replaceFolder(const std::string& dir, bool force, const std::function<void(
   try {
     fill(tmp.string());
     throwIfInterrupted();  // one that came after the simulation: nothing half-done is kept
-  } catch (const Interrupted& e) {
-    fs::remove_all(tmp, ec);
-    throw Interrupted(e.signal(), "nothing written to " + dir + "; run the same command again");
   } catch (...) {
     fs::remove_all(tmp, ec);
+    // A failure after a signal is its consequence (ffmpeg killed by the terminal's SIGINT).
+    if (const int sig = interruptSignal())
+      throw Interrupted(sig, "nothing written to " + dir + "; run the same command again");
     throw;
   }
   if (isNonEmptyDirectory(at)) {

@@ -57,13 +57,20 @@ inline double parseNumber(const std::string& what, const std::string& text) {
   return v;
 }
 
+/// A run that failed for a reason that is not a bug of duet's (a full disk, a protocol's trial
+/// that failed and said why on its own line). One line; the CLI exits 1 without "internal error".
+class RunFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// A file that could not be written: a full disk (ENOSPC), a short write, a failed close or
 /// rename. what() is one line naming the file and the system's reason, e.g.
 /// "cannot write /out/.trial.tmp.7/timeseries.csv: No space left on device". A run that meets
-/// one exits 1 (a runtime failure, docs/reliability.md "Disk full").
-class OutputError : public std::runtime_error {
+/// one exits 1 (docs/reliability.md "Disk full").
+class OutputError : public RunFailure {
  public:
-  using std::runtime_error::runtime_error;
+  using RunFailure::RunFailure;
 };
 
 /// Writes all of `text` to `path` (created or truncated) with write(2), repeated after a short
