@@ -214,7 +214,7 @@ SlurmSubmission submitToSlurm(const SlurmWork& work, const SlurmOptions& given) 
   const fs::path array_file = slurm_dir / "array.sbatch", merge_file = slurm_dir / "merge.sbatch";
   writeSharedFile(array_file.string(), arrayScript(work, o, sub.tasks, arraySpec(sub.submitted)));
   sub.array_job = submit(array_file);
-  std::ofstream(slurm_dir / "jobs.tsv", std::ios::app) << "array " << sub.array_job << " " << sub.tasks << "\n";
+  appendToFile(slurm_dir / "jobs.tsv", "array " + sub.array_job + " " + std::to_string(sub.tasks) + "\n");
   // The merge waits for every array still active; the merges that waited before are superseded.
   std::vector<std::string> after = sub.still_active;
   after.push_back(sub.array_job);
@@ -222,7 +222,7 @@ SlurmSubmission submitToSlurm(const SlurmWork& work, const SlurmOptions& given) 
     if (slurmJobActive(m).value_or(false)) capture({"scancel", m});
   writeSharedFile(merge_file.string(), mergeScript(work, o, after));
   sub.merge_job = submit(merge_file);
-  std::ofstream(slurm_dir / "jobs.tsv", std::ios::app) << "merge " << sub.merge_job << "\n";
+  appendToFile(slurm_dir / "jobs.tsv", "merge " + sub.merge_job + "\n");
   return sub;
 }
 

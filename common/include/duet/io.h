@@ -99,6 +99,33 @@ inline void writeWholeFile(const std::filesystem::path& path, const std::string&
   }
 }
 
+/// Appends `text` (a line of a log such as a Slurm folder's jobs.tsv) to `path`, created if
+/// absent. A failed write cuts the file back to its old end, so no half line stays.
+/// @throws OutputError naming `path` and the errno text.
+inline void appendToFile(const std::filesystem::path& path, const std::string& text) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd < 0) throw OutputError("cannot write " + path.string() + ": " + std::strerror(errno));
+  const off_t end = ::lseek(fd, 0, SEEK_END);
+  const char* p = text.data();
+  std::size_t left = text.size();
+  int err = 0;
+  while (left > 0 && err == 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      err = n < 0 ? errno : ENOSPC;
+      break;
+    }
+    p += n;
+    left -= std::size_t(n);
+  }
+  // Cut back to the old end: no half line. Should the cut fail too, the log's reader skips a
+  // line it cannot parse.
+  [[maybe_unused]] const bool cut = err == 0 || end < 0 || ::ftruncate(fd, end) == 0;
+  if (::close(fd) != 0 && err == 0 && errno != EINTR) err = errno;
+  if (err != 0) throw OutputError("cannot write " + path.string() + ": " + std::strerror(err));
+}
+
 /// Renames `from` onto `to`; on failure removes `from`. @throws OutputError naming both.
 inline void renameOrRemove(const std::filesystem::path& from, const std::filesystem::path& to) {
   std::error_code ec;
