@@ -8,6 +8,7 @@
 
 #include <signal.h>
 
+#include <fstream>
 #include <regex>
 #include <string>
 #include <vector>
@@ -90,6 +91,27 @@ TEST(FaultsInterrupt, TrialStopsOnSigintAndSigtermLeavingNothing) {
     EXPECT_EQ(errorLines(trial.err()), 1) << trial.err();
     EXPECT_TRUE(isEmptyDir(root.path())) << "left behind: no output folder, no temporary";
   }
+}
+
+TEST(FaultsInterrupt, TheRerunRemovesAKilledTrialsTemporary) {
+  // What a trial killed outright (SIGKILL, a second Ctrl-C) leaves: ".NAME.tmp.PID" of a dead
+  // PID (a reaped child's). A live PID's (this process's) may be another run's: it stays.
+  TempDir root("killed_trial");
+  const fs::path out = root.path() / "trial";
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  waitpid(child, nullptr, 0);
+  const fs::path dead = root.path() / (".trial.tmp." + std::to_string(child));
+  const fs::path live = root.path() / (".trial.tmp." + std::to_string(getpid()));
+  for (const auto& d : {dead, live}) {
+    fs::create_directories(d);
+    std::ofstream(d / "timeseries.csv") << "t\n";
+  }
+  const CliRun run = runCli({"trial", "--signals", "HW", "--duration", "1", "--out", out.string()});
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_FALSE(fs::exists(dead));
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_TRUE(fs::exists(out / "metrics.json"));
 }
 
 TEST(FaultsInterrupt, SweepSigintStopsItsChildrenAndTheRerunCompletesIt) {

@@ -1,6 +1,7 @@
 #include "duet/experiments/trial_folder.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <stdio.h>
 #include <unistd.h>
 
@@ -43,6 +44,23 @@ bool isNonEmptyDirectory(const fs::path& d) {
   return fs::is_directory(d, ec) && !fs::is_empty(d, ec);
 }
 
+/// Removes the temporaries ".NAME.tmp.PID" and ".NAME.old.PID" beside `at` whose process is gone
+/// (killed: SIGKILL, a second Ctrl-C, a power cut). A live PID's may be another run's: kept.
+void removeDeadTemporaries(const fs::path& at) {
+  const std::string stem = "." + at.filename().string();
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(at.parent_path(), ec)) {
+    const std::string n = e.path().filename().string();
+    for (const char* kind : {".tmp.", ".old."}) {
+      const std::string prefix = stem + kind;
+      if (n.size() <= prefix.size() || n.compare(0, prefix.size(), prefix) != 0) continue;
+      const std::string pid = n.substr(prefix.size());
+      if (pid.find_first_not_of("0123456789") != std::string::npos || pid.size() > 9) continue;
+      if (kill(pid_t(std::stol(pid)), 0) != 0 && errno == ESRCH) fs::remove_all(e.path(), ec);
+    }
+  }
+}
+
 [[noreturn]] void failNotEmpty(const std::string& dir) {
   failInput("--out", "'" + dir + "' is not empty (--force replaces it)");
 }
@@ -66,6 +84,7 @@ void replaceFolder(const std::string& dir, bool force, const std::function<void(
   const fs::path tmp = at.parent_path() / ("." + name.string() + ".tmp." + std::to_string(getpid()));
   const InterruptScope interrupts;  // a signal stops the run, which removes tmp below
   std::error_code ec;
+  removeDeadTemporaries(at);
   fs::remove_all(tmp, ec);
   fs::create_directories(tmp);
   try {

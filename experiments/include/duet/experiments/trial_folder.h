@@ -46,7 +46,8 @@ void requireOutputFolder(const std::string& dir, bool force);
 /// non-empty one (renameat2 RENAME_EXCHANGE: readers see the old folder or the new, never a
 /// mix or none) and the old removed, so that no file of an earlier run stays. A failed `fill`
 /// leaves `dir` as it was. Inside, SIGINT and SIGTERM stop the run (InterruptScope, interrupt.h):
-/// tmp is removed and Interrupted("interrupted by SIGINT: nothing written to DIR; ...") thrown. @throws duet::InputError as requireOutputFolder when `dir` became
+/// tmp is removed and Interrupted("interrupted by SIGINT: nothing written to DIR; ...") thrown.
+/// The temporaries of killed earlier runs (their PID gone) are removed first. @throws duet::InputError as requireOutputFolder when `dir` became
 /// non-empty meanwhile without `force`.
 void replaceFolder(const std::string& dir, bool force, const std::function<void(const std::string& tmp)>& fill);
 
