@@ -145,6 +145,19 @@ TEST(BadInput, FuzzFoundUrdfShapesAreInputErrors) {
   }
   const std::string percent = dir + "regression_percent_n.urdf";  // urdfdom's printf of "n%n"
   expectOneLineNaming(inputErrorOf([&] { UrdfModel::loadFile(percent); }), {percent, "line 13", "'%'"});
+  // Bytes that are not UTF-8, the last a lead byte: TinyXML stepped over it past the text's end
+  // (ASan: heap-buffer-overflow in TiXmlBase::ReadName, fuzz_urdf 2026-12-24). The first byte
+  // that is not UTF-8 is a 0xfd at offset 191, on line 5.
+  const std::string lead = dir + "regression_utf8_lead_at_end.urdf";
+  expectOneLineNaming(inputErrorOf([&] { UrdfModel::loadFile(lead); }), {lead, "line 5", "not UTF-8", "byte 191"});
+  // A lead byte as the last byte, one whose continuation is missing mid-text, and one that is
+  // not a lead at all.
+  expectOneLineNaming(inputErrorOf([&] { UrdfModel::loadString("<robot name=\"r\">\xdf", "end.urdf"); }),
+                      {"end.urdf", "line 1", "not UTF-8", "byte 16"});
+  for (const std::string& text : {std::string("<robot name=\"r\">\n<link name=\"a\xc3\"/>\n</robot>"),
+                                  std::string("<robot name=\"r\">\n\n<link name=\"\xff\"/></robot>")})
+    expectOneLineNaming(inputErrorOf([&] { UrdfModel::loadString(text, "mem.urdf"); }),
+                        {"mem.urdf", text.find('\xff') == std::string::npos ? "line 2" : "line 3", "not UTF-8"});
 }
 
 // ---- files the loader accepts but the builder or the REEM-C check rejects ----------------

@@ -2,10 +2,12 @@
 
 #include <Eigen/Dense>
 #include <console_bridge/console.h>
+#include <iconv.h>
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cctype>
 #include <cmath>
 #include <fstream>
@@ -186,6 +188,29 @@ void checkNoPercent(const std::string& xml, const std::string& source) {
       fail(source, "line " + std::to_string(line) + ": '%' is not accepted outside comments (urdfdom would read it as a format)");
     }
   }
+}
+
+/// TinyXML (ours and urdfdom's) steps over a UTF-8 sequence by its lead byte's length without
+/// looking for the end of the text, so a lead byte among the last bytes makes it read past the
+/// buffer (a heap overflow ASan found by fuzzing). Refuse text that is not UTF-8 first, naming
+/// the line; glibc's iconv decodes it (to UTF-32) and says where it stops.
+void checkUtf8(const std::string& xml, const std::string& source) {
+  iconv_t cd = iconv_open("UTF-32LE", "UTF-8");
+  if (cd == reinterpret_cast<iconv_t>(-1)) throw std::runtime_error("iconv: no UTF-8 decoder");
+  char* in = const_cast<char*>(xml.data());
+  std::size_t in_left = xml.size();
+  std::vector<char> buffer(4096);
+  bool bad = false;
+  while (in_left > 0 && !bad) {
+    char* out = buffer.data();
+    std::size_t out_left = buffer.size();
+    if (iconv(cd, &in, &in_left, &out, &out_left) == std::size_t(-1) && errno != E2BIG) bad = true;
+  }
+  iconv_close(cd);
+  if (!bad) return;
+  const std::size_t at = xml.size() - in_left;
+  const long line = 1 + std::count(xml.begin(), xml.begin() + long(at), '\n');
+  fail(source, "line " + std::to_string(line) + ": not UTF-8 (byte " + std::to_string(at) + ", counting from 0)");
 }
 
 void checkTreeStructure(const std::string& xml, const std::string& source) {
@@ -402,6 +427,7 @@ UrdfModel UrdfModel::loadFile(const std::string& path) {
 }
 
 UrdfModel UrdfModel::loadString(const std::string& xml, const std::string& source) {
+  checkUtf8(xml, source);
   checkTreeStructure(xml, source);
   checkNoPercent(xml, source);
   urdf::ModelInterfaceSharedPtr parsed;
