@@ -150,6 +150,14 @@ TEST(BadInput, FuzzFoundUrdfShapesAreInputErrors) {
   // that is not UTF-8 is a 0xfd at offset 191, on line 5.
   const std::string lead = dir + "regression_utf8_lead_at_end.urdf";
   expectOneLineNaming(inputErrorOf([&] { UrdfModel::loadFile(lead); }), {lead, "line 5", "not UTF-8", "byte 191"});
+  // A finite mass of 1e105 kg: Simbody's shift of the inertia to the body origin and back
+  // rounds it away and its own check threw SimTK::Exception (fuzz_urdf 2026-12-24).
+  const std::string huge = dir + "regression_huge_mass.urdf";
+  const UrdfModel huge_model = UrdfModel::loadFile(huge);
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter(system);
+  expectOneLineNaming(inputErrorOf([&] { duet::multibody::buildMultibody(huge_model, matter); }),
+                      {huge, "link 'link1'", "mass 1.11111e+105 kg"});
   // A lead byte as the last byte, one whose continuation is missing mid-text, and one that is
   // not a lead at all.
   expectOneLineNaming(inputErrorOf([&] { UrdfModel::loadString("<robot name=\"r\">\xdf", "end.urdf"); }),

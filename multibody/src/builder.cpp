@@ -1,5 +1,7 @@
 #include "duet/multibody/builder.h"
 
+#include <sstream>
+
 #include "duet/input_error.h"
 
 namespace duet::multibody {
@@ -103,10 +105,22 @@ class Builder {
     }
   }
 
+  /// @throws InputError when Simbody cannot use the body's mass properties: each link passes the
+  /// reader's checks, but a mass far beyond its inertia (1e105 kg, found by fuzzing) loses the
+  /// inertia to rounding in the shift to the body origin and back, and Simbody's own check
+  /// (the one topology realization runs) then throws.
   SimTK::MassProperties groupMass(const std::vector<std::pair<const UrdfLink*, Transform>>& group,
-                                  const std::string&) {
+                                  const std::string& body) {
     SimTK::MassProperties mp(0, SimTK::Vec3(0), SimTK::Inertia(0));
     for (const auto& [link, X_BL] : group) mp = combine(mp, linkMassOnBody(*link, X_BL));
+    try {
+      if (mp.getMass() > 0) (void)mp.calcCentralInertia();
+    } catch (const SimTK::Exception::Base&) {
+      std::ostringstream os;
+      os << model_.sourceName() << ": link '" << body << "' <inertial>: mass " << mp.getMass()
+         << " kg and its inertia give no physical inertia about the mass centre in double precision";
+      throw InputError(os.str());
+    }
     out_.mass += mp.getMass();
     return mp;
   }
