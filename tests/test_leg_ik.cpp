@@ -27,7 +27,7 @@ TEST(LegIk, RoundTripThroughSimbodyForwardKinematics) {
   system.realizeTopology();
   SimTK::State s = system.getDefaultState();
   const LegGeometry leg = LegGeometry::fromRobot(robot);
-  EXPECT_NEAR(leg.thigh_m, 0.3, 1e-9);  // facts §8
+  EXPECT_NEAR(leg.thigh_m, 0.3, 1e-9);  // docs/model.md §8
   EXPECT_NEAR(leg.shank_m, 0.3, 1e-9);
   EXPECT_NEAR(leg.ankle_height_m, 0.117, 1e-9);
 

@@ -42,7 +42,7 @@ TEST(ModelFacts, ThirtyRevoluteJointsWithLimits) {
       EXPECT_GT(j.effort, 0) << j.name;
     }
   EXPECT_EQ(revolute, 30);
-  // Facts §2 spot checks: knee 0..150 deg, 138.3 N m, 3.225 rad/s.
+  // docs/model.md §2 spot checks: knee 0..150 deg, 138.3 N m, 3.225 rad/s.
   const auto& knee = model->urdf().joints();
   for (const auto& j : knee)
     if (j.name == "leg_left_4_joint") {
@@ -53,7 +53,7 @@ TEST(ModelFacts, ThirtyRevoluteJointsWithLimits) {
 }
 
 TEST(ModelFacts, MassModels) {
-  // The study's 76 kg; the description's inertials sum to 68.62625 kg (facts §4).
+  // The study's 76 kg; the description's inertials sum to 68.62625 kg (docs/model.md §4).
   EXPECT_NEAR(ZeroPose(MassModel::Paper).matter.calcSystemMass(ZeroPose(MassModel::Paper).state),
               76.0, 1e-9);
   ZeroPose urdf(MassModel::Urdf);
@@ -63,7 +63,7 @@ TEST(ModelFacts, MassModels) {
 TEST(ModelFacts, ZeroPoseComWithUrdfMasses) {
   ZeroPose z(MassModel::Urdf);
   const Vec3 com = z.matter.calcSystemMassCenterLocationInGround(z.state);
-  // Facts §4: (-0.0021, -0.0009, -0.0218) m in base_link; 5 mm tolerance (issue acceptance).
+  // docs/model.md §4: (-0.0021, -0.0009, -0.0218) m in base_link; 5 mm tolerance (issue acceptance).
   EXPECT_LT((com - Vec3(-0.0021, -0.0009, -0.0218)).norm(), 5e-3);
   const double sole_z = z.origin("left_sole_link")[2];
   EXPECT_NEAR(com[2] - sole_z, 0.839, 5e-3);
@@ -71,7 +71,7 @@ TEST(ModelFacts, ZeroPoseComWithUrdfMasses) {
 
 TEST(ModelFacts, ZeroPoseFramePositions) {
   ZeroPose z(MassModel::Paper);
-  // Facts §1 (joint positions, world at zero pose) and §5 (sensor frames); 1 mm tolerance.
+  // docs/model.md §1 (joint positions, world at zero pose) and §5 (sensor frames); 1 mm tolerance.
   const std::vector<std::pair<std::string, Vec3>> expected = {
       {"left_sole_link", {0, 0.075, -0.86053}},        {"right_sole_link", {0, -0.075, -0.86053}},
       {"wrist_left_ft_link", {0, 0.23008, -0.11634}},  {"wrist_right_ft_link", {0, -0.23008, -0.11634}},
@@ -86,7 +86,7 @@ TEST(ModelFacts, ZeroPoseFramePositions) {
   };
   for (const auto& [link, p] : expected)
     EXPECT_LT((z.origin(link) - p).norm(), 1e-3) << link << " at " << z.origin(link);
-  // Sole frames keep the base axes at the zero pose (facts §5).
+  // Sole frames keep the base axes at the zero pose (docs/model.md §5).
   const SimTK::Rotation R = z.robot.findLinkTransformInGround(z.state, "left_sole_link").R();
   EXPECT_LT(std::abs(R.convertRotationToAngleAxis()[0]), 1e-9);  // no rotation
 }

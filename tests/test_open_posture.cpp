@@ -124,7 +124,7 @@ TEST(OpenPosture, LeftAndRightMirrorEachOther) {
   const SimTK::Vec3 l = f.link(q, ReemcNames::hand[0]).p(), r = f.link(q, ReemcNames::hand[1]).p();
   EXPECT_LT((l - SimTK::Vec3(r[0], -r[1], r[2])).norm(), 1e-3) << l << " vs " << r;
   // The joint angles mirror too: each left-arm axis is the right one's mirror image as a
-  // rotation axis, (x, y, z) -> (-x, y, -z) (facts §1), so mirrored postures have equal angles.
+  // rotation axis, (x, y, z) -> (-x, y, -z) (docs/model.md §1), so mirrored postures have equal angles.
   for (int j = 1; j <= 7; ++j) {
     const std::string n = "_" + std::to_string(j) + "_joint";
     EXPECT_NEAR(q[std::size_t(f.robot.jointIndex("arm_left" + n))],

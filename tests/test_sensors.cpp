@@ -49,7 +49,7 @@ TEST(WristForceTorque, KnownPushShowsUpWithSignAndFrame) {
   for (int side = 0; side < 2; ++side) {
     CoSimulation sim(model(), hangingParams());
     sim.placeStanding(armsForward());
-    // 0.13 m along the palm from the palm frame: the hand's grasping point (facts §5).
+    // 0.13 m along the palm from the palm frame: the hand's grasping point (docs/model.md §5).
     const Vec3 p_palm(0.13, 0.02, 0);
     const Vec3 f_G(12.0, -7.0, 25.0);
     sim.setExternalForce(ReemcNames::hand[side], p_palm, f_G);
@@ -119,7 +119,7 @@ TEST(ForceTorque, NewtonEulerAgreesWithSimbodyReactionsWhileMoving) {
 }
 
 TEST(Imu, FlippedFrameReadsMinusGAlongItsZAtRest) {
-  // imu_link is rotated 180 deg about x from the base (facts §5): its z points down, so the
+  // imu_link is rotated 180 deg about x from the base (docs/model.md §5): its z points down, so the
   // specific force (up, +g in the world) reads -g on the IMU's z.
   CoSimulation sim(model());
   sim.placeStanding(duet::experiments::standingPosture());

@@ -2,19 +2,18 @@
 <!--
   duet: REEM-C humanoid model (robot "reemc"), written for duet's Simbody co-simulation.
 
-  Provenance. The kinematic, inertial and limit numbers in this file come from duet's
-  shared/reference/reemc_facts.md: facts read off the public REEM-C robot description
-  (robot reemc_full_ft_hey5, head v0, leg v0). Sections used:
-    section 1 "Actuated body joints (30): kinematic tree"      - joint names, parents, origins, axes;
-    section 2 "Body joint limits and dynamics"                  - hard position limits, effort,
-                                                                  velocity (URDF values, not the
-                                                                  controller overrides), damping/friction
-                                                                  (knees: the first <dynamics>, 0.1 / 0);
-    section 3 "Link inertials" incl. the "Small links" table    - masses, COMs, inertia tensors, frame poses;
-    section 4 "Mass totals"                                     - 68.62625 kg total, whole-body COM;
-    section 5 "Sensor / tool frames (fixed joints)"             - sole, F/T, tool, palm, grasp, IMU frames;
-    section 6 "Foot / sole geometry"                            - sole contact box;
-    section 7 "Hey5 hand"                                       - lumped hand mass / COM / inertia.
+  Provenance. The kinematic, inertial and limit numbers in this file are facts read off the
+  public REEM-C robot description (robot reemc_full_ft_hey5, head v0, leg v0), as docs/model.md
+  lists them with their sources. Sections used:
+    section 1 (actuated joints, kinematic tree)   - joint names, parents, origins, axes;
+    section 2 (joint limits and dynamics)         - hard position limits, effort, velocity (URDF
+                                                    values, not the controller overrides),
+                                                    damping/friction (knees: the first <dynamics>, 0.1 / 0);
+    section 3 (link inertials, small frames)      - masses, COMs, inertia tensors, frame poses;
+    section 4 (mass totals)                       - 68.62625 kg total, whole-body COM;
+    section 5 (sensor and tool frames)            - sole, F/T, tool, palm, grasp, IMU frames;
+    section 6 (foot and sole)                     - sole contact box;
+    section 7 (Hey5 hand)                         - lumped hand mass / COM / inertia.
   No file or text of the original description was copied; this is duet's own file written
   from those numbers. Angles are in radians (converted from the degrees in the facts).
 

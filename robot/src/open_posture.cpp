@@ -41,7 +41,7 @@ void OpenPostureParams::validate() const {
 }
 
 Eigen::Isometry3d openPalmTarget(const OpenPostureParams& p, int side) {
-  // Which palm-frame axis is the palm's inside face (reemc_facts §5, §7)? The fingers run
+  // Which palm-frame axis is the palm's inside face (docs/model.md §5, §7)? The fingers run
   // along +x, so the normal is y or z. The palm box is thin along y (-0.0335 .. 0.0224 m, vs
   // z -0.042 .. 0.049 m across the four finger bases at z = r*0.0265 .. -r*0.032), so y is the
   // thickness direction and the normal is +y or -y; z is the across-palm direction, with the

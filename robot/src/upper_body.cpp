@@ -106,10 +106,10 @@ UpperBodyParams UpperBodyParams::reemcDefaults() {
   // loop runs at K_PJ / (1 + K_DJ) = 10 1/s; below 1 so that K_PJ sets the behaviour.
   p.K_DJ.setConstant(0.5);
 
-  // Controller velocity limits: PAL's config/joint_limits.yaml (reemc_facts.md §2).
+  // Controller velocity limits: PAL's config/joint_limits.yaml (docs/model.md §2).
   p.velocity_limit.head<kTorsoJoints>().setConstant(1.0);
   p.velocity_limit.tail<kUpperBodyJoints - kTorsoJoints>().setConstant(1.5);
-  // Position limits: the URDF's hard limits (reemc_facts.md §2), torso then left then right arm.
+  // Position limits: the URDF's hard limits (docs/model.md §2), torso then left then right arm.
   constexpr double kArmLower[7] = {-0.7853981634, -0.2617993878, -2.3561944902, 0.0,
                                    -2.0943951024, -1.4137166941, -2.0943951024};
   constexpr double kArmUpper[7] = {3.1415926536, 2.0943951024, 2.7488935719, 2.2689280276,

@@ -40,7 +40,7 @@ struct GaitParams {
   double double_support_s = 0.3;    ///< of each step, before lift-off (documented choice)
   double start_hold_s = 1.6;        ///< standing before the first step (>= preview horizon)
   double end_hold_s = 1.6;          ///< standing after the last step
-  double swing_height_m = 0.03;     ///< PAL's swing_foot_z (reemc_facts.md §9)
+  double swing_height_m = 0.03;     ///< PAL's swing_foot_z (docs/model.md §9)
   /// Where the ZMP reference sits on a stance foot, from its sole origin in its own frame: the
   /// centre of the 0.210 x 0.14 m contact box (reemc.urdf): 0.025 m forward, 0.010 m outward
   /// (+y for the left foot, -y for the right).

@@ -18,7 +18,7 @@ struct OpenPostureParams {
   /// 0.95 m with the 0.80 m walking pelvis puts the palm 0.15 m above the base frame, close
   /// to the REEM-C's relaxed "upper arm down, forearm forward" pose (shoulder centre 0.406 m
   /// and elbow 0.175 m above the base frame at the zero pose; upper arm 0.23 m, forearm
-  /// 0.238 m, wrist centre to palm origin 0.067 m; reemc_facts §8). Solved there, the upper
+  /// 0.238 m, wrist centre to palm origin 0.067 m; docs/model.md §8). Solved there, the upper
   /// arm is 12 deg from vertical (the least of test_open_posture's 0.60 .. 1.50 m sweep at
   /// hand_forward_m 0.35) and the elbow is bent 81 deg. The sweep reaches 0.85 .. 1.50 m:
   /// lower, the arm would have to stretch beyond its length (0.80 m fails); higher, the upper

@@ -64,7 +64,7 @@ struct UpperBodyParams {
   UpperBodyVector lower = UpperBodyVector::Zero();           ///< q_c bounds (rad)
   UpperBodyVector upper = UpperBodyVector::Zero();
 
-  /// REEM-C: URDF position limits, PAL's controller velocity limits (reemc_facts.md §2) and
+  /// REEM-C: URDF position limits, PAL's controller velocity limits (docs/model.md §2) and
   /// duet's gains (justified in upper_body.cpp; tabulated in docs/parameters.md).
   static UpperBodyParams reemcDefaults();
   /// @throws duet::InputError, one line naming the key, e.g.

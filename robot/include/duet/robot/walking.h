@@ -18,7 +18,7 @@
 namespace duet::robot {
 
 /// REEM-C's leg as the analytic IK sees it: three hip axes (z, x, y) meeting at the hip
-/// point, knee (y), ankle pitch (y) and roll (x) meeting at the ankle point (facts §1, §8).
+/// point, knee (y), ankle pitch (y) and roll (x) meeting at the ankle point (docs/model.md §1, §8).
 struct LegGeometry {
   std::array<Eigen::Vector3d, 2> p_BH;  ///< hip points in the base frame (left, right), m
   double thigh_m = 0.3, shank_m = 0.3;
