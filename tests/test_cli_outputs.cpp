@@ -14,6 +14,7 @@
 #include "duet/robot/robot.h"
 
 #include "support/duet_test_support.h"
+#include "support/summary_test_support.h"
 
 namespace {
 
@@ -195,12 +196,7 @@ TEST(TrialFolder, ConfigYamlReproducesTheTrialByteForByte) {
   for (const char* f : {"config.yaml", "timeseries.csv", "columns.json", "events.csv", "steps.csv", "metrics.json"})
     EXPECT_TRUE(readText(a / f) == readText(b / f)) << f << " differs";
   // summary.json differs only where it records the invocation and the wall time.
-  json sa = json::parse(readText(a / "summary.json")), sb = json::parse(readText(b / "summary.json"));
-  for (json* s : {&sa, &sb}) {
-    s->at("provenance").erase("command_line");
-    s->erase("run");
-  }
-  EXPECT_EQ(sa, sb);
+  EXPECT_EQ(duet::test::summaryWithoutInvocation(a), duet::test::summaryWithoutInvocation(b));
 }
 
 TEST(TrialFolder, SummaryRecordsProvenanceAndIntegers) {

@@ -23,12 +23,8 @@ using duet::test::CliProcess;
 using duet::test::CliRun;
 using duet::test::readText;
 using duet::test::runCli;
+using duet::test::with;
 using duet::test::TempDir;
-
-std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& more) {
-  a.insert(a.end(), more.begin(), more.end());
-  return a;
-}
 
 std::string lastLine(std::string t) {
   if (!t.empty() && t.back() == '\n') t.pop_back();

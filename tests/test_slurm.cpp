@@ -20,6 +20,7 @@ namespace fs = std::filesystem;
 using duet::test::CliRun;
 using duet::test::readText;
 using duet::test::runCli;
+using duet::test::with;
 using duet::test::shellQuote;
 
 /// A shell command's exit status and stdout.
@@ -82,11 +83,6 @@ void waitForJobs(const std::vector<std::string>& jobs) {
     ASSERT_LT(std::chrono::steady_clock::now() - start, std::chrono::minutes(10)) << "jobs still queued: " << s.out;
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
   }
-}
-
-std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& more) {
-  a.insert(a.end(), more.begin(), more.end());
-  return a;
 }
 
 // 3 x 3 points, 3 s trials, the robot alone: seconds per point.

@@ -95,23 +95,38 @@ TEST(Standing, RobotForwardDynamicsEqualsTheArticulatedBodySolve) {
   expectSameAccelerations(p);
 }
 
+/// The welded robot at rest with its left elbow commanded 0.1 rad away during the first
+/// control period (which advance() has run); dq() is the elbow's motion since.
+struct ElbowStep {
+  explicit ElbowStep(const duet::coupling::SimulationParams& p) : sim(model(), [&] {
+    auto welded = p;
+    welded.weld_base = true;
+    return welded;
+  }()) {
+    sim.placeStanding(duet::experiments::standingPosture());
+    elbow = sim.robot().jointIndex("arm_left_4_joint");
+    q0 = sim.robot().getJointPositions(sim.getState())[elbow];
+    std::vector<double> q_c = sim.robot().commands();
+    q_c[elbow] += 0.1;
+    sim.advance([&](const duet::robot::RobotSensors&) { sim.setCommands(q_c); });
+  }
+  double dq() const { return sim.robot().getJointPositions(sim.getState())[elbow] - q0; }
+
+  duet::coupling::CoSimulation sim;
+  int elbow = -1;
+  double q0 = 0;
+};
+
 // A command set during a control period acts from the next one, with one substep or ten: the
 // welded robot at rest does not move in the period the elbow is commanded 0.1 rad away, and
 // does in the next. With the new command acting after the first substep (the old loop) ten
 // substeps moved it 5.8e-4 rad in the first period (0.5 w^2 0.1 (1.8 ms)^2).
 double elbowAfter(int substeps, int periods) {
   duet::coupling::SimulationParams p;
-  p.weld_base = true;
   p.substeps = substeps;
-  duet::coupling::CoSimulation sim(model(), p);
-  sim.placeStanding(duet::experiments::standingPosture());
-  const int elbow = sim.robot().jointIndex("arm_left_4_joint");
-  const double q0 = sim.robot().getJointPositions(sim.getState())[elbow];
-  std::vector<double> q_c = sim.robot().commands();
-  q_c[elbow] += 0.1;
-  sim.advance([&](const duet::robot::RobotSensors&) { sim.setCommands(q_c); });
-  for (int k = 1; k < periods; ++k) sim.advance();
-  return sim.robot().getJointPositions(sim.getState())[elbow] - q0;
+  ElbowStep step(p);
+  for (int k = 1; k < periods; ++k) step.sim.advance();
+  return step.dq();
 }
 
 TEST(Simulation, NewCommandsActFromTheNextPeriodAtAnySubstepCount) {
@@ -129,22 +144,14 @@ TEST(Simulation, NewCommandsActFromTheNextPeriodAtAnySubstepCount) {
 TEST(Simulation, ServoBandwidthIsTheConfiguredOne) {
   for (double w : {20.0, 60.0}) {
     duet::coupling::SimulationParams p;
-    p.weld_base = true;
     p.substeps = 10;
     p.servo.bandwidth_rad_s = w;
-    duet::coupling::CoSimulation sim(model(), p);
-    sim.placeStanding(duet::experiments::standingPosture());
-    const int elbow = sim.robot().jointIndex("arm_left_4_joint");
-    const double q0 = sim.robot().getJointPositions(sim.getState())[elbow];
-    std::vector<double> q_c = sim.robot().commands();
-    q_c[elbow] += 0.1;
-    sim.advance([&](const duet::robot::RobotSensors&) { sim.setCommands(q_c); });
-    const double t_acts = sim.time();
+    ElbowStep step(p);
+    const double t_acts = step.sim.time();
     for (double t : {0.05, 0.1}) {
-      while (sim.time() - t_acts < t - 1e-9) sim.advance();
-      const double dq = sim.robot().getJointPositions(sim.getState())[elbow] - q0;
-      const double wt = w * (sim.time() - t_acts);
-      EXPECT_NEAR(dq, 0.1 * (1 - (1 + wt) * std::exp(-wt)), 2e-3) << "w " << w << " t " << t;
+      while (step.sim.time() - t_acts < t - 1e-9) step.sim.advance();
+      const double wt = w * (step.sim.time() - t_acts);
+      EXPECT_NEAR(step.dq(), 0.1 * (1 - (1 + wt) * std::exp(-wt)), 2e-3) << "w " << w << " t " << t;
     }
   }
 }

@@ -28,6 +28,7 @@ using namespace duet::experiments;
 using duet::test::CliRun;
 using duet::test::readText;
 using duet::test::runCli;
+using duet::test::with;
 fs::path tempDir(const std::string& name) { return duet::test::makeTempDir(name); }
 
 /// The robot alone (once the follower model has its trial.partner key, say so).
@@ -42,11 +43,6 @@ const std::vector<std::string> kGrid = [] {
   for (const auto& a : robotAlone()) g.push_back(a);
   return g;
 }();
-
-std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& more) {
-  a.insert(a.end(), more.begin(), more.end());
-  return a;
-}
 
 int finishedPoints(const fs::path& dir) {
   int n = 0;

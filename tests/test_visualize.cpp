@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "support/duet_test_support.h"
+#include "support/summary_test_support.h"
 #include "support/png_image.h"
 
 extern char** environ;
@@ -196,12 +197,7 @@ void expectSameTrialFolder(const fs::path& a, const fs::path& b) {
     if (f == "summary.json") continue;
     EXPECT_TRUE(readText(a / f) == readText(b / f)) << f << " differs";
   }
-  json sa = json::parse(readText(a / "summary.json")), sb = json::parse(readText(b / "summary.json"));
-  for (json* s : {&sa, &sb}) {
-    s->at("provenance").erase("command_line");
-    s->erase("run");
-  }
-  EXPECT_EQ(sa, sb);
+  EXPECT_EQ(duet::test::summaryWithoutInvocation(a), duet::test::summaryWithoutInvocation(b));
 }
 
 /// The child of `parent` named `comm` (/proc/PID/stat: "PID (COMM) STATE PPID ..."), or -1.

@@ -130,10 +130,10 @@ std::string ownJob() {
 
 constexpr const char* kTmpMark = ".tmp~";
 
-/// Whether pid names a running process. A killed point's child can stay a zombie (dead, not yet
-/// reaped: an init that does not reap in a container) and kill(pid, 0) still succeeds on it.
-bool isRunning(pid_t pid) {
-  if (kill(pid, 0) != 0) return false;
+}  // namespace
+
+bool processRunning(long pid) {
+  if (pid <= 0 || kill(pid_t(pid), 0) != 0) return false;
   std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
   std::string line;
   if (!std::getline(stat, line)) return true;  // no /proc: trust kill()
@@ -141,8 +141,6 @@ bool isRunning(pid_t pid) {
   const char state = paren != std::string::npos && paren + 2 < line.size() ? line[paren + 2] : '?';
   return state != 'Z' && state != 'X';
 }
-
-}  // namespace
 
 std::string TemporaryOwner::describe() const {
   return "host " + host + ", pid " + std::to_string(pid) + (job.empty() ? "" : ", job " + job);
@@ -173,11 +171,11 @@ std::optional<TemporaryOwner> parseTemporaryName(const std::string& filename) {
 
 bool temporaryOwnerAlive(const TemporaryOwner& o) {
   const bool here = o.host == hostName();
-  if (!o.job.empty() && o.job == ownJob()) return here && isRunning(pid_t(o.pid));  // an earlier run of this job
+  if (!o.job.empty() && o.job == ownJob()) return here && processRunning(o.pid);  // an earlier run of this job
   if (!o.job.empty()) {
     if (const auto active = slurmJobActive(o.job)) return *active;
   }
-  if (here) return isRunning(pid_t(o.pid));
+  if (here) return processRunning(o.pid);
   return true;  // another host and no job to ask: cannot tell
 }
 

@@ -1,7 +1,6 @@
 #include "duet/experiments/trial_folder.h"
 
 #include <fcntl.h>
-#include <signal.h>
 #include <stdio.h>
 #include <unistd.h>
 
@@ -10,6 +9,7 @@
 #include <filesystem>
 
 #include "duet/experiments/interrupt.h"
+#include "duet/experiments/sweep.h"
 #include "duet/input_error.h"
 #include "duet/io.h"
 
@@ -45,7 +45,8 @@ bool isNonEmptyDirectory(const fs::path& d) {
 }
 
 /// Removes the temporaries ".NAME.tmp.PID" and ".NAME.old.PID" beside `at` whose process is gone
-/// (killed: SIGKILL, a second Ctrl-C, a power cut). A live PID's may be another run's: kept.
+/// (killed: SIGKILL, a second Ctrl-C, a power cut; processRunning, as for a sweep's temporaries).
+/// A live PID's may be another run's: kept.
 void removeDeadTemporaries(const fs::path& at) {
   const std::string stem = "." + at.filename().string();
   std::error_code ec;
@@ -56,7 +57,7 @@ void removeDeadTemporaries(const fs::path& at) {
       if (n.size() <= prefix.size() || n.compare(0, prefix.size(), prefix) != 0) continue;
       const std::string pid = n.substr(prefix.size());
       if (pid.find_first_not_of("0123456789") != std::string::npos || pid.size() > 9) continue;
-      if (kill(pid_t(std::stol(pid)), 0) != 0 && errno == ESRCH) fs::remove_all(e.path(), ec);
+      if (!processRunning(std::stol(pid))) fs::remove_all(e.path(), ec);
     }
   }
 }

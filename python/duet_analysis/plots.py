@@ -154,6 +154,15 @@ def _series(ax, trial: Trial, column: str, label: str, colour: str, ls: str = "-
 
 # --- trial figures -----------------------------------------------------------------------------
 
+def _both_hands(axes_xyz, trial: Trial, pattern: str, quantity: str) -> None:
+    """The left and right hands' x, y, z columns of `pattern` ("{side}...{a}"), one axis each,
+    labelled quantity + axis with the column's unit."""
+    for ax, a in zip(axes_xyz, "xyz"):
+        for side in ("left", "right"):
+            _series(ax, trial, pattern.format(side=side, a=a), f"{side} hand", SIDE_COLOURS[side])
+        ax.set_ylabel(_label(trial.timeseries, pattern.format(side="left", a=a), f"{quantity}{a}"))
+
+
 def hand_forces(trial: Trial) -> Figure:
     """Force on each hand, x/y/z: the robot's wrist F/T (external force on the hand, base frame)
     and, with a follower, the robot's force on the follower's hands (world frame)."""
@@ -168,12 +177,9 @@ def hand_forces(trial: Trial) -> Figure:
     parts = [("robot wrist F/T", "{side}_ft_f{a}", "robot")] + (
         [("follower's hands", "human_{side}_f{a}", "follower")] if follower else [])
     for j, (what, pattern, who) in enumerate(parts):
-        for i, a in enumerate("xyz"):
-            ax = axes[i, j]
-            for side in ("left", "right"):
-                _series(ax, trial, pattern.format(side=side, a=a), f"{side} hand", SIDE_COLOURS[side])
+        _both_hands(axes[:, j], trial, pattern, "F")
+        for ax in axes[:, j]:
             _shade(ax, trial, wins)
-            ax.set_ylabel(_label(trial.timeseries, pattern.format(side="left", a=a), f"F{a}"))
             ax.grid(lw=0.3)
         axes[0, j].set_title(what)
         axes[-1, j].set_xlabel("t (s)")
@@ -197,11 +203,7 @@ def trajectories(trial: Trial) -> Figure:
     fig = Figure(figsize=(9 if follower else 6, 8), layout="constrained")
     axes = fig.subplots(4, len(parts), sharex=True, squeeze=False)
     for j, (who, hand, com) in enumerate(parts):
-        for i, a in enumerate("xyz"):
-            ax = axes[i, j]
-            for side in ("left", "right"):
-                _series(ax, trial, hand.format(side=side, a=a), f"{side} hand", SIDE_COLOURS[side])
-            ax.set_ylabel(_label(trial.timeseries, hand.format(side="left", a=a), f"hand {a}"))
+        _both_hands(axes[:3, j], trial, hand, "hand ")
         ax = axes[3, j]
         _series(ax, trial, com.format(a="x"), "COM x", "black")
         _series(ax, trial, com.format(a="y"), "COM y", "black", ls="--")

@@ -85,6 +85,12 @@ inline CliRun runCli(const std::vector<std::string>& args) {
   return runCliShell(fragment);
 }
 
+/// `a` followed by `more`: a command line with options added.
+inline std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& more) {
+  a.insert(a.end(), more.begin(), more.end());
+  return a;
+}
+
 /// duet's REEM-C model, loaded once (the model is immutable and shared between runs).
 inline const std::shared_ptr<const robot::RobotModel>& reemc() {
   static const std::shared_ptr<const robot::RobotModel> model =

@@ -73,25 +73,29 @@ class OutputError : public RunFailure {
   using RunFailure::RunFailure;
 };
 
+/// Writes all of `text` to the open descriptor `fd`, repeating after a short write or EINTR.
+/// Returns 0, or the errno of the write that failed (ENOSPC when a write took no byte of a
+/// non-empty buffer: no room).
+inline int writeAll(int fd, const std::string& text) {
+  const char* p = text.data();
+  std::size_t left = text.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return n < 0 ? errno : ENOSPC;
+    p += n;
+    left -= std::size_t(n);
+  }
+  return 0;
+}
+
 /// Writes all of `text` to `path` (created or truncated) with write(2), repeated after a short
 /// write, and closes it, checking each step (NFS reports some errors at close only). A failure
 /// removes the partial file. @throws OutputError naming `path` and the errno text.
 inline void writeWholeFile(const std::filesystem::path& path, const std::string& text) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw OutputError("cannot write " + path.string() + ": " + std::strerror(errno));
-  const char* p = text.data();
-  std::size_t left = text.size();
-  int err = 0;
-  while (left > 0 && err == 0) {
-    const ssize_t n = ::write(fd, p, left);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      err = n < 0 ? errno : ENOSPC;  // 0 bytes written for a non-empty buffer: no room
-      break;
-    }
-    p += n;
-    left -= std::size_t(n);
-  }
+  int err = writeAll(fd, text);
   if (::close(fd) != 0 && err == 0 && errno != EINTR) err = errno;
   if (err != 0) {
     ::unlink(path.c_str());
@@ -106,19 +110,7 @@ inline void appendToFile(const std::filesystem::path& path, const std::string& t
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0) throw OutputError("cannot write " + path.string() + ": " + std::strerror(errno));
   const off_t end = ::lseek(fd, 0, SEEK_END);
-  const char* p = text.data();
-  std::size_t left = text.size();
-  int err = 0;
-  while (left > 0 && err == 0) {
-    const ssize_t n = ::write(fd, p, left);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      err = n < 0 ? errno : ENOSPC;
-      break;
-    }
-    p += n;
-    left -= std::size_t(n);
-  }
+  int err = writeAll(fd, text);
   // Cut back to the old end: no half line. Should the cut fail too, the log's reader skips a
   // line it cannot parse.
   [[maybe_unused]] const bool cut = err == 0 || end < 0 || ::ftruncate(fd, end) == 0;

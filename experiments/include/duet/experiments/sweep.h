@@ -66,6 +66,9 @@ struct TemporaryOwner {
 std::string temporaryName(const std::string& path);
 /// The owner recorded in a directory entry's name; nullopt for anything else.
 std::optional<TemporaryOwner> parseTemporaryName(const std::string& filename);
+/// Whether `pid` names a running process on this host: not a zombie, which kill(pid, 0) still
+/// reaches (a killed child an init in a container does not reap).
+bool processRunning(long pid);
 /// Whether the owner may still be writing: its Slurm job is still queued or running (squeue),
 /// or it is this host's live process. A process on another host with no job cannot be asked,
 /// and counts as alive (its temporary is left alone).
