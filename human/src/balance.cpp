@@ -134,6 +134,15 @@ void BalanceController::startStep(int foot, const FootPose& target, double t) {
   planZmp(t);
 }
 
+bool BalanceController::changeStep(int foot, const FootPose& target, double t) {
+  if (!step_ || step_->lifted || foot < 0 || foot > 1) return false;
+  // A whole weight shift again, from where the ZMP is: a quicker shift in what is left of it
+  // made the follower fall (docs/follower.md).
+  step_.reset();
+  startStep(foot, target, t);
+  return true;
+}
+
 bool BalanceController::retarget(const FootPose& target, double t) {
   if (!step_ || t >= step_->t_lift + p_.retarget_until * p_.swing_s || step_->landed) return false;
   step_->to = target;

@@ -106,18 +106,20 @@ bool Follower::isAnswered(const Percept& pc, bool& reviewable) {
   // robot landings seen by then.
   reviewable = false;
   if (perception_.seesRobotLandings()) {
-    const int robot_step = perception_.countRobotLandings(pc.t_stimulus) + 1;
+    const int robot_step = perception_.countRobotLandings(pc.t_episode) + 1;
     reviewable = robot_step == steps_;
     return robot_step <= steps_;
   }
   if (pc.channel == PerceptChannel::Sway || pc.channel == PerceptChannel::Torso || pc.channel == PerceptChannel::Audio) {
     // Without sight of the feet: each robot step shows one weight shift, one torso turn and
-    // one sentence; the k-th belongs to the k-th step (counted on arrival).
-    const int robot_step = ++per_step_seen_[pc.channel];
+    // one sentence; the k-th episode belongs to the k-th step (counted on arrival), and an
+    // episode's later levels to its step.
+    const int robot_step = pc.level > 1 ? episode_step_[pc.channel] : ++per_step_seen_[pc.channel];
+    episode_step_[pc.channel] = robot_step;
     reviewable = robot_step == steps_;
     return robot_step <= steps_;
   }
-  reviewable = pc.t_stimulus < window_start_;  // felt before this step's window: the committed step's
+  reviewable = pc.t_episode < window_start_;  // felt before this step's window: the committed step's
   return reviewable;
 }
 
@@ -138,14 +140,16 @@ void Follower::decide(const FollowerInput& in, FollowerOutput& out) {
     const bool haptic = isHaptic(pc.channel);
     if (!go_ && pc.channel != PerceptChannel::Torso && !(haptic && heard_speech_)) {
       go_ = true;
-      go_since_ = t;
       go_percept_t_ = pc.t;
+      go_tick_t_ = t;
       go_channel_ = pc.channel;
     }
   }
-  if (go_ && !stepping_ && balance_.isStanding(t) && evidenceSuffices(t)) {
-    const int h = decision_.best();
-    step_foot_ = pattern_[std::size_t(h)].foot;
+  if (go_ && !stepping_ && balance_.isStanding(t) && evidenceReachesBound(t)) {
+    // It steps with the leader, on the foot the evidence favours and that foot's best step;
+    // the choice stays open until lift-off (reconsiderFoot), the target until retarget_until.
+    step_foot_ = decision_.bestFoot(pattern_);
+    const int h = decision_.bestForFoot(pattern_, step_foot_);
     balance_.startStep(step_foot_, stepTarget(h), t);
     stepping_ = true;
     decided_ = decision_;
@@ -153,6 +157,7 @@ void Follower::decide(const FollowerInput& in, FollowerOutput& out) {
         {t, FollowerEventKind::Decision, h, step_foot_, decision_.confidence(), go_channel_, first_percept_t_, go_percept_t_});
   }
   if (stepping_) {
+    reconsiderFoot(t);
     const int h = decision_.bestForFoot(pattern_, step_foot_);
     if (!balance_.retarget(stepTarget(h), t)) {
       // The landing point is fixed now: this step is decided; the next one's evidence starts.
@@ -189,11 +194,22 @@ std::vector<FollowerEvent> Follower::finish(double t) {
   return events;
 }
 
-bool Follower::evidenceSuffices(double t) const {
-  const int expected = decision_.expected();
-  const int h = decision_.best();
-  if (h == expected || t - go_since_ >= p_.unexpected_wait_s) return true;
-  return decision_.logPosterior(h) - decision_.logPosterior(expected) >= std::log(p_.unexpected_step_ratio);
+bool Follower::evidenceReachesBound(double t) const {
+  const double slack = perception_.calcRobotStepPeriod(go_tick_t_) - balance_.stepDuration();
+  const double waited = t - go_tick_t_;
+  if (!(slack > 0) || waited >= slack) return true;  // NaN (no rhythm seen yet): no time to wait
+  const double bound = 1.0 - 0.5 * waited / slack;
+  return decision_.footPosterior(pattern_, decision_.bestFoot(pattern_)) >= bound;
+}
+
+void Follower::reconsiderFoot(double t) {
+  if (balance_.hasLifted()) return;
+  const int foot = decision_.bestFoot(pattern_);
+  if (foot == step_foot_) return;
+  const int h = decision_.bestForFoot(pattern_, foot);
+  if (!balance_.changeStep(foot, stepTarget(h), t)) return;
+  step_foot_ = foot;
+  decided_ = decision_;  // the belief it now steps with
 }
 
 FollowerOutput Follower::update(const FollowerInput& in, double dt) {

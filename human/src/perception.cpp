@@ -32,27 +32,41 @@ double Perception::draw(double sd) { return sd * normal_(rng_); }
 
 double Perception::delay(const ChannelParams& c) { return std::max(0.0, c.delay_s + draw(c.delay_sd_s)); }
 
-Eigen::Vector2d Perception::noisyDirection(const Eigen::Vector2d& v, double sd) {
-  const double a = std::atan2(v.y(), v.x()) + draw(sd);
-  return {std::cos(a), std::sin(a)};
+Eigen::Vector2d Perception::read(const Eigen::Vector2d& x, double sigma) {
+  const double ex = draw(sigma);
+  return x + Eigen::Vector2d(ex, draw(sigma));
 }
 
-std::vector<double> Perception::directionLikelihood(const Eigen::Vector2d& u, double sd, int side,
-                                                    double side_l) const {
-  // von Mises in the angle between the perceived and the step's direction (kappa = 1 / sd^2).
-  const double kappa = 1.0 / std::max(sd * sd, 1e-6);
-  std::vector<double> l;
-  for (const PatternStep& s : pattern_) {
-    const Eigen::Vector2d d = s.displacement.normalized();
-    double v = std::exp(kappa * (u.dot(d) - 1));
-    if (side >= 0 && s.foot != side) v *= side_l;
-    l.push_back(v);
+int Perception::calcNewLevel(Episode& e, double m, double thr, bool may_start, bool rearm_below_half) const {
+  if (e.armed) {
+    if (!may_start || !(m > thr)) return 0;
+    e.armed = false;
+    e.t_start = t_now_;
+    return e.level = 1;
   }
-  return l;
+  if (rearm_below_half && m < 0.5 * thr) {
+    e.armed = true;
+    e.level = 0;
+    return 0;
+  }
+  const int k = int(std::floor(m / thr));
+  if (k <= e.level) return 0;
+  return e.level = k;
+}
+
+std::vector<double> calcReadingLikelihood(const Eigen::Vector2d& x_read, double sigma, int level,
+                                          const std::vector<Eigen::Vector2d>& predicted) {
+  const double mu = level * sigma;
+  std::vector<double> log_l;
+  for (const Eigen::Vector2d& d : predicted) log_l.push_back(-(x_read - mu * d).squaredNorm() / (2 * sigma * sigma));
+  const double top = *std::max_element(log_l.begin(), log_l.end());
+  for (double& v : log_l) v = std::exp(v - top);
+  return log_l;
 }
 
 bool Perception::push(Percept p) {
-  if (p.t_stimulus < p_.attend_after_s) return false;
+  if (p.level <= 1) p.t_episode = p.t_stimulus;
+  if (p.t_episode < p_.attend_after_s) return false;
   auto at = std::upper_bound(pending_.begin(), pending_.end(), p.t,
                              [](double t, const Percept& q) { return t < q.t; });
   pending_.insert(at, std::move(p));
@@ -69,7 +83,7 @@ void Perception::observe(const WorldCues& w) {
     first_ = false;
   }
   const double dt = w.t - t_last_;
-  t_last_ = w.t;
+  t_last_ = t_now_ = w.t;
   const double a = calcLowPassWeight(dt, p_.baseline_tau_s);
   observeForce(w, a);
   observeSpacing(w, dt);
@@ -87,91 +101,91 @@ void Perception::observeForce(const WorldCues& w, double a) {
   const std::array<Eigen::Vector2d, 2>& x = w.hand_force;
   std::array<Eigen::Vector2d, 2>& base = force_base_;
   const std::array<Eigen::Vector2d, 2> d{x[0] - base[0], x[1] - base[1]};
-  const int side = d[1].norm() > d[0].norm() ? 1 : 0;
+  if (force_.armed) force_side_ = d[1].norm() > d[0].norm() ? 1 : 0;
+  const int side = force_side_;
   const Eigen::Vector2d diff = d[side] - d[1 - side];
   const double thr = std::max(c.threshold, p_.force_weber_fraction * base[side].norm());
   const double m = diff.norm();
   if (m <= thr) force_above_since_ = w.t;
-  if (c.enabled && armed_force_ && m > thr && w.t - force_above_since_ >= p_.haptic_hold_s && !self_motion_) {
-    armed_force_ = false;
-    push({w.t + delay(c), w.t, PerceptChannel::Force,
-          directionLikelihood(noisyDirection(diff, c.direction_sd_rad), c.direction_sd_rad, side,
-                              p_.side_likelihood),
-          m / thr});
-  } else if (m < 0.5 * thr) {
-    armed_force_ = true;
+  const bool felt = c.enabled && w.t - force_above_since_ >= p_.haptic_hold_s && !self_motion_;
+  if (const int level = calcNewLevel(force_, m, thr, felt); level > 0 && felt) {
+    // Step h's cue pushes the hand of its own foot along the step; the other hand reads 0.
+    std::vector<Eigen::Vector2d> predicted;
+    for (const PatternStep& s : pattern_)
+      predicted.push_back(s.foot == side ? Eigen::Vector2d(s.displacement.normalized()) : Eigen::Vector2d::Zero());
+    push({w.t + delay(c), w.t, PerceptChannel::Force, calcReadingLikelihood(read(diff, thr), thr, level, predicted),
+          m / thr, level, force_.t_start});
   }
   for (int i = 0; i < 2; ++i) base[i] += a * (x[i] - base[i]);
 }
 
 void Perception::observeTorso(const WorldCues& w, double a) {
-  // Visual: a change of the robot's torso yaw. Its direction is the evidence: the pattern
-  // turns the torso from the previous step's yaw to this step's, so a step whose yaw differs
-  // from its predecessor's in the seen direction is the likely one.
+  // Visual: a change of the robot's torso yaw. The pattern turns the torso from the previous
+  // step's yaw to this step's, so step h predicts a change of the sign of that difference.
+  const ChannelParams& c = p_.torso;
   const double dyaw = w.robot_torso_yaw - yaw_base_;
-  if (p_.torso.enabled && armed_torso_ && std::abs(dyaw) > p_.torso.threshold) {
-    armed_torso_ = false;
-    const int seen = dyaw + draw(0.25 * p_.torso.threshold) > 0 ? 1 : -1;
+  if (const int level = calcNewLevel(torso_, std::abs(dyaw), c.threshold, c.enabled); level > 0 && c.enabled) {
     const int n = int(pattern_.size());
-    std::vector<double> l;
+    std::vector<Eigen::Vector2d> predicted;
     for (int h = 0; h < n; ++h) {
       const int change = pattern_[std::size_t(h)].torso_yaw_sign - pattern_[std::size_t((h + n - 1) % n)].torso_yaw_sign;
-      l.push_back(change != 0 && (change > 0) == (seen > 0) ? 1.0 : p_.torso_likelihood);
+      predicted.emplace_back(change > 0 ? 1.0 : change < 0 ? -1.0 : 0.0, 0.0);
     }
-    push({w.t + delay(p_.torso), w.t, PerceptChannel::Torso, l, std::abs(dyaw) / p_.torso.threshold});
-  } else if (std::abs(dyaw) < 0.5 * p_.torso.threshold) {
-    armed_torso_ = true;
+    const Eigen::Vector2d x(dyaw + draw(c.threshold), 0.0);
+    push({w.t + delay(c), w.t, PerceptChannel::Torso, calcReadingLikelihood(x, c.threshold, level, predicted),
+          std::abs(dyaw) / c.threshold, level, torso_.t_start});
   }
   yaw_base_ += a * (w.robot_torso_yaw - yaw_base_);
 }
 
 void Perception::observeSway(const WorldCues& w) {
-  // Visual: the robot's base swaying over one foot frees the other.
+  // Visual: the robot's base swaying over one foot frees the other: over its left foot (+y),
+  // its right foot steps.
+  const ChannelParams& c = p_.sway;
   const double sway = w.robot_base_offset.y();
-  if (p_.sway.enabled && armed_sway_ && std::abs(sway) > p_.sway.threshold) {
-    armed_sway_ = false;
-    const int robot_foot = sway > 0 ? 1 : 0;  // over the left foot: the right one steps
-    std::vector<double> l;
-    for (const PatternStep& s : pattern_) l.push_back(s.robot_foot == robot_foot ? 1.0 : p_.sway_likelihood);
-    push({w.t + delay(p_.sway), w.t, PerceptChannel::Sway, l, std::abs(sway) / p_.sway.threshold});
-  } else if (std::abs(sway) < 0.5 * p_.sway.threshold) {
-    armed_sway_ = true;
+  if (const int level = calcNewLevel(sway_, std::abs(sway), c.threshold, c.enabled); level > 0 && c.enabled) {
+    std::vector<Eigen::Vector2d> predicted;
+    for (const PatternStep& s : pattern_) predicted.emplace_back(s.robot_foot == 1 ? 1.0 : -1.0, 0.0);
+    const Eigen::Vector2d x(sway + draw(c.threshold), 0.0);
+    push({w.t + delay(c), w.t, PerceptChannel::Sway, calcReadingLikelihood(x, c.threshold, level, predicted),
+          std::abs(sway) / c.threshold, level, sway_.t_start});
   }
 }
 
 void Perception::observeFeet(const WorldCues& w, double dt) {
-  // Visual: a robot foot leaving its rest position, and where it goes.
+  // Visual: a robot foot leaving its rest position, and where it goes. Step h moves the robot
+  // foot of its own along its displacement; the other foot stays (reads 0).
+  const ChannelParams& c = p_.feet;
   for (int f = 0; f < 2; ++f) {
     const double speed = dt > 0 ? (w.robot_feet[f] - feet_last_[f]).norm() / dt : 0;
     feet_last_[f] = w.robot_feet[f];
     const Eigen::Vector2d d = w.robot_feet[f] - feet_rest_[f];
-    if (p_.feet.enabled && armed_feet_[f] && d.norm() > p_.feet.threshold) {
-      armed_feet_[f] = false;
-      std::vector<double> l = directionLikelihood(noisyDirection(d, p_.feet.direction_sd_rad),
-                                                  p_.feet.direction_sd_rad, -1, 1);
-      for (std::size_t h = 0; h < pattern_.size(); ++h)
-        if (pattern_[h].robot_foot != f) l[h] *= p_.feet_likelihood;
-      push({w.t + delay(p_.feet), w.t, PerceptChannel::Feet, l, d.norm() / p_.feet.threshold});
+    Episode& e = feet_[std::size_t(f)];
+    // Re-armed only at rest (below): a foot's travel is measured from where it rested.
+    if (const int level = calcNewLevel(e, d.norm(), c.threshold, c.enabled, false); level > 0 && c.enabled) {
+      std::vector<Eigen::Vector2d> predicted;
+      for (const PatternStep& s : pattern_)
+        predicted.push_back(s.robot_foot == f ? Eigen::Vector2d(s.displacement.normalized()) : Eigen::Vector2d::Zero());
+      push({w.t + delay(c), w.t, PerceptChannel::Feet,
+            calcReadingLikelihood(read(d, c.threshold), c.threshold, level, predicted), d.norm() / c.threshold, level,
+            e.t_start});
     }
     if (speed < 0.01) {  // at rest (m/s): a new departure can be seen
-      if (!armed_feet_[f]) landings_.push_back(w.t);  // a departed foot came to rest: landed
+      if (!e.armed) landings_.push_back(w.t);  // a departed foot came to rest: landed
       feet_rest_[f] = w.robot_feet[f];
-      armed_feet_[f] = true;
+      e = Episode{};
     }
   }
 }
 
-std::vector<double> Perception::spacingLikelihood(int sign, const Eigen::Vector2d& left) const {
+std::vector<Eigen::Vector2d> Perception::predictSpacing(const Eigen::Vector2d& left) const {
   // Step h's cue moves the follower hand on the robot's cueing hand (the robot's left hand
   // carries the follower's right) along the step: the spacing p_left - p_right changes by
-  // +u for the follower's left hand, -u for its right.
-  std::vector<double> l;
-  for (const PatternStep& s : pattern_) {
-    const double along = (s.robot_foot == 0 ? -1.0 : 1.0) * s.displacement.normalized().dot(left);
-    if (std::abs(along) < 0.3) l.push_back(p_.spacing_neutral_likelihood);  // along the arms
-    else l.push_back((along > 0) == (sign > 0) ? 1.0 : p_.spacing_likelihood);
-  }
-  return l;
+  // +u for the follower's left hand, -u for its right; only u's part along `left` counts.
+  std::vector<Eigen::Vector2d> predicted;
+  for (const PatternStep& s : pattern_)
+    predicted.emplace_back((s.robot_foot == 0 ? -1.0 : 1.0) * s.displacement.normalized().dot(left), 0.0);
+  return predicted;
 }
 
 double Perception::calcSpacing(const WorldCues& w) {
@@ -188,13 +202,12 @@ void Perception::observeSpacing(const WorldCues& w, double dt) {
   const double d = spacing - spacing_base_;
   const double m = std::abs(d);
   if (m <= c.threshold) spacing_above_since_ = w.t;
-  if (c.enabled && armed_spacing_ && m > c.threshold && w.t - spacing_above_since_ >= p_.haptic_hold_s &&
-      !self_motion_) {
-    armed_spacing_ = false;
-    const int seen = d + draw(0.25 * c.threshold) > 0 ? 1 : -1;
-    push({w.t + delay(c), w.t, PerceptChannel::Displacement, spacingLikelihood(seen, w.follower_left), m / c.threshold});
-  } else if (m < 0.5 * c.threshold) {
-    armed_spacing_ = true;
+  const bool felt = c.enabled && w.t - spacing_above_since_ >= p_.haptic_hold_s && !self_motion_;
+  if (const int level = calcNewLevel(spacing_, m, c.threshold, felt); level > 0 && felt) {
+    const Eigen::Vector2d x(d + draw(c.threshold), 0.0);
+    push({w.t + delay(c), w.t, PerceptChannel::Displacement,
+          calcReadingLikelihood(x, c.threshold, level, predictSpacing(w.follower_left)), m / c.threshold, level,
+          spacing_.t_start});
   }
   spacing_base_ += calcLowPassWeight(dt, p_.spacing_baseline_tau_s) * (spacing - spacing_base_);
 }
@@ -234,11 +247,17 @@ bool Perception::hear(const SpeechCue& s) {
   }
   // Words spread evenly over the sentence: the last content word ends at this share of it.
   const double t_end = s.t_start + s.duration_s * double(last + 1) / double(words.size());
-  return push({t_end + delay(p_.audio), t_end, PerceptChannel::Audio, l, 1.0});
+  return push({t_end + delay(p_.audio), t_end, PerceptChannel::Audio, l, 1.0, 0});
 }
 
 int Perception::countRobotLandings(double t) const {
   return int(std::upper_bound(landings_.begin(), landings_.end(), t) - landings_.begin());
+}
+
+double Perception::calcRobotStepPeriod(double t) const {
+  const int n = countRobotLandings(t);
+  if (n < 2) return std::numeric_limits<double>::quiet_NaN();
+  return landings_[std::size_t(n - 1)] - landings_[std::size_t(n - 2)];
 }
 
 std::vector<Percept> Perception::takePercepts(double t) {
@@ -276,6 +295,19 @@ int Decision::bestForFoot(const std::vector<PatternStep>& pattern, int foot) con
   for (std::size_t h = 0; h < log_post_.size() && h < pattern.size(); ++h)
     if (pattern[h].foot == foot && (best < 0 || log_post_[h] > log_post_[std::size_t(best)])) best = int(h);
   return best < 0 ? this->best() : best;
+}
+
+double Decision::footPosterior(const std::vector<PatternStep>& pattern, int foot) const {
+  double p = 0;
+  for (std::size_t h = 0; h < log_post_.size() && h < pattern.size(); ++h)
+    if (pattern[h].foot == foot) p += posterior(int(h));
+  return p;
+}
+
+int Decision::bestFoot(const std::vector<PatternStep>& pattern) const {
+  const double left = footPosterior(pattern, 0), right = footPosterior(pattern, 1);
+  if (left != right) return left > right ? 0 : 1;
+  return pattern[std::size_t(best())].foot;
 }
 
 double Decision::posterior(int h) const {

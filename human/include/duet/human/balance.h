@@ -56,12 +56,20 @@ class BalanceController {
                     const Eigen::Vector2d& com);
 
   const BalanceParams& params() const { return p_; }
+  /// One step's duration, weight shift to the end of double support, s.
+  double stepDuration() const { return p_.weight_shift_s + p_.swing_s + p_.double_support_s; }
   double omega() const { return omega_; }
   /// No step under way: a new one may start.
   bool isStanding(double t) const { return !step_ || t >= step_->t_done; }
   /// Starts a step of `foot` (0 left, 1 right) to `target` (ankle pose in W) at t: weight
   /// shift, swing, landing. Ignored unless isStanding(t).
   void startStep(int foot, const FootPose& target, double t);
+  /// Changes the step under way to `foot` and `target` while its foot is still down (before
+  /// lift-off): the weight shift starts again at t from where the ZMP is, towards the new
+  /// stance foot. @return whether it was taken (false once the foot has lifted, or standing).
+  bool changeStep(int foot, const FootPose& target, double t);
+  /// Whether the step under way has lifted its foot (false when standing).
+  bool hasLifted() const { return step_ && step_->lifted; }
   /// Moves the landing target while the swing is early enough (params().retarget_until).
   /// @return whether it was taken.
   bool retarget(const FootPose& target, double t);

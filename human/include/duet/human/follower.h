@@ -59,11 +59,6 @@ struct FollowerParams {
   double capture_gain = 0.0;  ///< off by default: in 30-s trials it made falls more frequent
   double capture_limit_m = 0.10;
   double prior_exposure_steps = 0;   ///< steps danced before this trial (familiarity)
-  /// A step the follower did not expect next starts only once its posterior is this many
-  /// times the expected step's, or unexpected_wait_s after the first percept: conflicting
-  /// evidence slows a choice (a misheard count waits for the leader's foot). 1 never waits.
-  double unexpected_step_ratio = 10;
-  double unexpected_wait_s = 0.4;
   double pelvis_offset_tau_s = 0.1;  ///< low-pass of the measured pelvis-COM offset
   /// Counter-tilt of the legs' pelvis command per radian of measured pelvis tilt, rad/rad
   /// (calcPelvisOrientationCommand): people keep the pelvis upright in space with ankle and hip
@@ -146,7 +141,15 @@ class Follower {
 
  private:
   void decide(const FollowerInput& in, FollowerOutput& out);
-  bool evidenceSuffices(double t) const;
+  /// Whether the evidence for the best foot has reached the bound at t: it collapses linearly
+  /// from certainty (1) when the leader's timing was perceived (go) to chance (0.5) at the
+  /// latest start that keeps the follower in the leader's rhythm, go + (leader's step period
+  /// - its own step duration) (Drugowitsch et al. 2012: with a cost of time the optimal bound
+  /// collapses; the linear shape is this model's choice). docs/follower.md.
+  bool evidenceReachesBound(double t) const;
+  /// Before lift-off, the step of the other foot when the evidence now favours that foot:
+  /// the weight shift turns to the other side (a correction). After lift-off the foot stays.
+  void reconsiderFoot(double t);
   /// Whether percept pc belongs to a step the follower already answered (a follower ahead of
   /// the robot): it is not evidence for the next. `reviewable`: it belongs to the step
   /// committed last, whose belief it then updates.
@@ -178,14 +181,15 @@ class Follower {
   bool have_com_prev_ = false;
   // Step cycle: percepts stimulated after window_start_ count for the next step.
   double window_start_ = -1e9;
-  double go_since_ = 0;  ///< the tick at which a percept let this step start
   double go_percept_t_ = 0;  ///< that percept's arrival time (FollowerEvent::go_t)
+  double go_tick_t_ = 0;     ///< the tick at which it arrived
   bool go_ = false, stepping_ = false;
   bool heard_speech_ = false;  ///< the robot speaks before its steps in this trial
   PerceptChannel go_channel_ = PerceptChannel::None;
   BalanceController::Output last_balance_;
   int step_foot_ = -1, expected_ = 0, steps_ = 0;
   std::map<PerceptChannel, int> per_step_seen_;  ///< once-per-step percepts seen, by channel
+  std::map<PerceptChannel, int> episode_step_;   ///< the robot step of each channel's last episode
 };
 
 }  // namespace duet::human

@@ -2,9 +2,12 @@
 // The follower's senses and decision. Each channel (haptic: hand force and hand displacement;
 // visual: the robot's torso yaw, base sway and feet; audio: speech) sees the world through a
 // reaction delay, a detection threshold and seeded sensory noise (docs/parameters.md gives
-// each value's source). Detections are evidence over the 6 steps of the pattern the follower
-// knows; a prior from its familiarity with the pattern, which grows with exposure, completes
-// a posterior whose best step it takes. World frame W (x from the robot towards the follower).
+// each value's source). Each channel's threshold is the SD of its reading noise (d' = 1 at
+// threshold, Green & Swets 1966): a detector's crossing of its threshold, and of each further
+// multiple of it, is one noisy reading, whose Gaussian likelihood under each of the 6 steps of
+// the pattern the follower knows is the evidence (docs/follower.md "Evidence from the
+// thresholds"). A prior from its familiarity with the pattern, which grows with exposure,
+// completes the posterior. World frame W (x from the robot towards the follower).
 
 #include <Eigen/Core>
 
@@ -56,19 +59,19 @@ struct ChannelParams {
   bool enabled = true;
   double delay_s = 0.15;      ///< reaction delay (stimulus to motor response)
   double delay_sd_s = 0.02;   ///< trial-to-trial variability of the delay
-  double threshold = 0.5;     ///< detection threshold, in the channel's unit
-  double direction_sd_rad = 0.26;  ///< noise of a perceived direction
+  /// Detection threshold, in the channel's unit; also the SD of each reading's noise (d' = 1).
+  double threshold = 0.5;
 };
 
 struct PerceptionParams {
   /// N (change of hand force). Off: the dance's own hand forces match the cues' (docs/follower.md).
-  ChannelParams force{false, 0.14, 0.02, 0.5, 0.26};
+  ChannelParams force{false, 0.14, 0.02, 0.5};
   double force_weber_fraction = 0.1;                        ///< threshold >= this x baseline
-  ChannelParams displacement{true, 0.14, 0.02, 0.01, 0};    ///< m (change of the hands' spacing)
-  ChannelParams torso{true, 0.19, 0.02, 0.035, 0};          ///< rad (robot torso yaw)
-  ChannelParams sway{true, 0.19, 0.02, 0.02, 0};            ///< m (robot base over its feet)
-  ChannelParams feet{true, 0.19, 0.02, 0.02, 0.17};         ///< m (robot swing-foot travel)
-  ChannelParams audio{true, 0.15, 0.02, 0, 0};              ///< after the sentence ends
+  ChannelParams displacement{true, 0.14, 0.02, 0.01};    ///< m (change of the hands' spacing)
+  ChannelParams torso{true, 0.19, 0.02, 0.035};          ///< rad (robot torso yaw)
+  ChannelParams sway{true, 0.19, 0.02, 0.02};            ///< m (robot base over its feet)
+  ChannelParams feet{true, 0.19, 0.02, 0.02};            ///< m (robot swing-foot travel)
+  ChannelParams audio{true, 0.15, 0.02, 0};              ///< after the sentence ends
   double baseline_tau_s = 0.5;    ///< force and torso-yaw changes are measured against this low-pass
   /// The hands' spacing is measured against its own low-pass, shorter: a slow drift of the
   /// leader's hands is not felt as a cue (imposed movements are detected at larger
@@ -79,13 +82,6 @@ struct PerceptionParams {
   /// robot's plan holds still for its first 1.6 s).
   double attend_after_s = 1.0;
   double speech_error_rate = 0.02;///< a heard content word taken for another of its set
-  double side_likelihood = 0.3;   ///< likelihood of a step on the other side than felt
-  /// ... whose cue would move the hands' spacing the other way than felt; and of one whose cue
-  /// is along the arms (forward or back: no lateral push), which tells little.
-  double spacing_likelihood = 0.2, spacing_neutral_likelihood = 0.5;
-  double torso_likelihood = 0.15; ///< ... whose TR sign disagrees with the one seen
-  double sway_likelihood = 0.25;  ///< ... whose foot disagrees with the sway seen
-  double feet_likelihood = 0.02;  ///< ... whose foot disagrees with the robot foot seen moving
   /// Familiarity with the pattern, 0..1: f = 1 - (1 - f0) exp(-steps / learning_steps).
   double familiarity0 = 0.3;
   double learning_steps = 60;
@@ -101,6 +97,14 @@ const char* toString(PerceptChannel c);
 /// Haptic channels: the hands' force and displacement.
 inline bool isHaptic(PerceptChannel c) { return c == PerceptChannel::Displacement || c == PerceptChannel::Force; }
 
+/// The likelihood of a reading under each step h: the Gaussian of the reading x_read (the
+/// signal plus its noise, SD sigma in each axis) about the reading step h predicts,
+/// `level` x sigma along its unit direction predicted[h] (a zero vector: step h's cue would not
+/// move this signal), i.e. exp(-|x_read - level sigma predicted[h]|^2 / (2 sigma^2)), scaled
+/// so that the largest is 1 (only ratios are evidence). 1-D readings are the 1-vector case.
+std::vector<double> calcReadingLikelihood(const Eigen::Vector2d& x_read, double sigma, int level,
+                                          const std::vector<Eigen::Vector2d>& predicted);
+
 /// One detection, as evidence.
 struct Percept {
   double t = 0;                 ///< when it reaches the decision (stimulus + delay)
@@ -108,6 +112,12 @@ struct Percept {
   PerceptChannel channel = PerceptChannel::None;
   std::vector<double> likelihood;  ///< one per pattern step
   double salience = 0;          ///< magnitude over threshold (>= 1)
+  /// 1: the detector's first crossing of its threshold (a new episode); k > 1: the same
+  /// episode's signal has grown past k thresholds (0 for speech, which has no level).
+  int level = 0;
+  /// When the episode's first crossing happened (t_stimulus of its level 1), s: what robot
+  /// step a later level belongs to.
+  double t_episode = 0;
 };
 
 class Perception {
@@ -137,13 +147,29 @@ class Perception {
   /// happens after the k-th landing belongs to the robot's step k + 1. Needs the feet channel.
   int countRobotLandings(double t) const;
   bool seesRobotLandings() const { return p_.feet.enabled; }
+  /// The leader's step period as seen by t: the time between the last two robot landings whose
+  /// stimulus came by t, s (NaN before two).
+  double calcRobotStepPeriod(double t) const;
 
  private:
+  /// A detector's episode: armed until its signal crosses the threshold, then counting the
+  /// thresholds the signal has passed; re-armed below half the threshold (hysteresis).
+  struct Episode {
+    bool armed = true;
+    int level = 0;
+    double t_start = 0;  ///< s, the first crossing's
+  };
+  /// The level a reading of magnitude m reports, 0 when none: the first crossing of thr when
+  /// `may_start` (level 1), or, within the episode, a new multiple of thr. The episode ends
+  /// below half the threshold when `rearm_below_half` (else the caller ends it).
+  int calcNewLevel(Episode& e, double m, double thr, bool may_start, bool rearm_below_half = true) const;
   double draw(double sd);
   double delay(const ChannelParams& c);
-  Eigen::Vector2d noisyDirection(const Eigen::Vector2d& v, double sd);
-  std::vector<double> directionLikelihood(const Eigen::Vector2d& u, double sd, int side, double side_l) const;
-  std::vector<double> spacingLikelihood(int sign, const Eigen::Vector2d& follower_left) const;
+  /// x plus Gaussian noise of SD sigma in each axis (2-D readings).
+  Eigen::Vector2d read(const Eigen::Vector2d& x, double sigma);
+  /// Each step's predicted direction of the hands' spacing change (its cue's push along the
+  /// follower's left: +1 a pure side step of the follower's left hand, 0 forward or back).
+  std::vector<Eigen::Vector2d> predictSpacing(const Eigen::Vector2d& follower_left) const;
   // observe()'s channels, in the order they draw noise. a: the baseline low-pass's weight for
   // the tick (baseline_tau_s); dt (s): the tick.
   /// Haptic force: one hand's change against the other's, held haptic_hold_s.
@@ -172,16 +198,16 @@ class Perception {
   // signal is back below half of it (edge-triggered, with hysteresis).
   std::array<Eigen::Vector2d, 2> force_base_;
   double spacing_base_ = 0, spacing_above_since_ = 0;  ///< the hands' spacing along follower_left, m
-  bool armed_spacing_ = true;
   double yaw_base_ = 0;
   double force_above_since_ = 0;
+  Episode force_, spacing_, torso_, sway_;
+  std::array<Episode, 2> feet_;
+  int force_side_ = 0;  ///< the hand of the force episode under way
   bool first_ = true;
-  double t_last_ = 0;
+  double t_last_ = 0, t_now_ = 0;
   double familiarity_ = 0;
   bool self_motion_ = false;
   double heading_ = 0;  ///< rad, the follower's forward in W (setHeading)
-  bool armed_force_ = true, armed_torso_ = true, armed_sway_ = true;
-  std::array<bool, 2> armed_feet_{true, true};
   std::array<Eigen::Vector2d, 2> feet_rest_, feet_last_;
   std::vector<double> landings_;  ///< times robot feet came to rest after a departure
 };
@@ -196,6 +222,10 @@ class Decision {
   int best() const;
   /// The best among the steps of the pattern that move `foot` (0 left, 1 right).
   int bestForFoot(const std::vector<PatternStep>& pattern, int foot) const;
+  /// The posterior that the next step is one of `foot`'s (0 left, 1 right): the sum over them.
+  double footPosterior(const std::vector<PatternStep>& pattern, int foot) const;
+  /// The foot with the larger footPosterior (the Bayes choice of the foot; ties: best()'s).
+  int bestFoot(const std::vector<PatternStep>& pattern) const;
   double confidence() const { return posterior(best()); }  ///< posterior of best()
   /// Normalised posterior of step h, P(h | evidence so far).
   double posterior(int h) const;
