@@ -111,9 +111,15 @@ TEST(FollowerPerception, DetectsAForceChangeAboveThresholdAfterItsDelay) {
     w.hand_force[1] = Eigen::Vector2d(w.t >= 0.5 ? 2.0 : (w.t >= 0.2 ? 0.4 : 0.0), 0);
     per.observe(w);
   }
+  // The crossing is read at the threshold (level 1); the change it jumped to, at its size on
+  // the next tick (the same episode).
   const auto percepts = per.takePercepts(10);
-  ASSERT_EQ(percepts.size(), 1u);
+  ASSERT_EQ(percepts.size(), 2u);
   EXPECT_EQ(percepts[0].channel, duet::human::PerceptChannel::Force);
+  EXPECT_EQ(percepts[0].level, 1);
+  EXPECT_GT(percepts[1].level, 1);
+  EXPECT_NEAR(percepts[1].t_stimulus - percepts[0].t_stimulus, 1e-3, 1e-9);
+  EXPECT_EQ(percepts[1].t_episode, percepts[0].t_stimulus);
   EXPECT_NEAR(percepts[0].t_stimulus, 0.5 + p.haptic_hold_s, 1.5e-3);  // after the hold, to the tick
   EXPECT_NEAR(percepts[0].t - percepts[0].t_stimulus, p.force.delay_s, 1e-12);
   // A push towards +x on the follower's right hand: box step 1 (right foot, +x) is the likeliest.
@@ -149,13 +155,78 @@ TEST(FollowerPerception, FeelsAHandPushedTowardsTheOther) {
   EXPECT_EQ(cue[0].channel, duet::human::PerceptChannel::Displacement);
   EXPECT_NEAR(cue[0].t_stimulus, 0.5 + p.haptic_hold_s, 1.5e-3);
   EXPECT_NEAR(cue[0].t - cue[0].t_stimulus, p.displacement.delay_s, 1e-12);
+  // Steps whose cues move the spacing alike are alike: the side steps 3 and 6 push the hands
+  // together, the diagonals 2 and 5 pull them apart (by cos 45 deg), forward and back (1, 4)
+  // are along the arms. At this seed the reading is on the side steps' side of the midpoints.
   const auto& l = cue[0].likelihood;
-  EXPECT_EQ(l[2], 1.0);  // box step 3: side, the robot's left hand pushed to its right
-  EXPECT_EQ(l[5], 1.0);  // box step 6
-  EXPECT_EQ(l[1], p.spacing_likelihood);  // the diagonals pull the hands apart
-  EXPECT_EQ(l[4], p.spacing_likelihood);
-  EXPECT_EQ(l[0], p.spacing_neutral_likelihood);  // forward / back: along the arms
-  EXPECT_EQ(l[3], p.spacing_neutral_likelihood);
+  EXPECT_EQ(l[2], l[5]);
+  EXPECT_EQ(l[1], l[4]);
+  EXPECT_EQ(l[0], l[3]);
+  EXPECT_EQ(l[2], 1.0);
+  EXPECT_GT(l[0], l[1]);
+}
+
+// A reading's evidence is the Gaussian of the reading about each step's prediction, level x
+// sigma along its direction (d' = 1 at threshold): the closed form, scaled to a largest of 1.
+TEST(FollowerPerception, ReadingLikelihoodIsTheGaussianAboutEachPrediction) {
+  const double sigma = 0.02;
+  const Eigen::Vector2d x(0.05, -0.01);
+  const std::vector<Eigen::Vector2d> predicted{{1, 0}, {0, 1}, {0, 0}, {-1, 0}};
+  const auto l = human::calcReadingLikelihood(x, sigma, 3, predicted);
+  ASSERT_EQ(l.size(), 4u);
+  std::vector<double> expected;
+  for (const auto& d : predicted) expected.push_back(std::exp(-(x - 3 * sigma * d).squaredNorm() / (2 * sigma * sigma)));
+  const double top = *std::max_element(expected.begin(), expected.end());
+  for (std::size_t h = 0; h < 4; ++h) EXPECT_NEAR(l[h], expected[h] / top, 1e-12) << h;
+  EXPECT_EQ(l[0], 1.0);  // (0.06, 0) is the nearest prediction
+}
+
+// A torso turn growing to 4.5 thresholds is read once at each threshold it passes: levels
+// 1..4, at the times the signal passes them, all of one episode. Each reading's noise has the
+// threshold as its SD (recovered from the likelihood ratio of a step turning left against one
+// turning right, ln(l+/l-) = 2 k x_read / sigma): over 2000 seeds its SD is the threshold
+// within 5 % (the sampling error of an SD of 8000 draws is 0.8 %).
+TEST(FollowerPerception, AGrowingSignalIsReadAtEachThresholdWithThresholdNoise) {
+  human::PerceptionParams p;
+  p.attend_after_s = 0;
+  p.baseline_tau_s = 1e9;  // a still baseline: the change is the yaw itself
+  p.sway.enabled = p.feet.enabled = p.displacement.enabled = false;
+  const double sigma = p.torso.threshold;
+  const auto pattern = coupling::followerBoxStep();
+  int plus = -1, minus = -1;  // a step whose torso change is + and one whose change is -
+  for (int h = 0; h < 6; ++h) {
+    const int change = pattern[std::size_t(h)].torso_yaw_sign - pattern[std::size_t((h + 5) % 6)].torso_yaw_sign;
+    if (change > 0 && plus < 0) plus = h;
+    if (change < 0 && minus < 0) minus = h;
+  }
+  ASSERT_GE(plus, 0);
+  ASSERT_GE(minus, 0);
+  double sum2 = 0;
+  int n = 0;
+  for (unsigned seed = 1; seed <= 2000; ++seed) {
+    human::Perception per(p, pattern, seed);
+    human::WorldCues w;
+    for (int k = 0; k <= 1000; ++k) {
+      w.t = k * 1e-3;
+      w.robot_torso_yaw = 4.5 * sigma * std::min(1.0, w.t / 0.9);  // thresholds passed at 0.2 k s
+      per.observe(w);
+    }
+    const auto percepts = per.takePercepts(10);
+    ASSERT_EQ(percepts.size(), 4u);
+    for (int k = 1; k <= 4; ++k) {
+      const auto& pc = percepts[std::size_t(k - 1)];
+      ASSERT_EQ(pc.level, k);
+      if (seed == 1) {
+        EXPECT_NEAR(pc.t_stimulus, 0.2 * k, 1.5e-3);  // the first tick past k thresholds
+        EXPECT_EQ(pc.t_episode, percepts[0].t_stimulus);
+      }
+      const double x_read = std::log(pc.likelihood[std::size_t(plus)] / pc.likelihood[std::size_t(minus)]) * sigma / (2 * k);
+      const double signal = 4.5 * sigma * std::min(1.0, pc.t_stimulus / 0.9);
+      sum2 += (x_read - signal) * (x_read - signal);
+      ++n;
+    }
+  }
+  EXPECT_NEAR(std::sqrt(sum2 / n), sigma, 0.05 * sigma);
 }
 
 TEST(FollowerPerception, ADisabledChannelSeesNothingAndSeedsRepeat) {
@@ -175,10 +246,12 @@ TEST(FollowerPerception, ADisabledChannelSeesNothingAndSeedsRepeat) {
   };
   EXPECT_TRUE(run(false, 1).empty());
   const auto a = run(true, 3), b = run(true, 3);
-  ASSERT_EQ(a.size(), 1u);
-  ASSERT_EQ(b.size(), 1u);
-  EXPECT_EQ(a[0].t, b[0].t);
-  EXPECT_EQ(a[0].likelihood, b[0].likelihood);
+  ASSERT_EQ(a.size(), 2u);  // the crossing, and the jump's size on the next tick
+  ASSERT_EQ(b.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(a[i].t, b[i].t);
+    EXPECT_EQ(a[i].likelihood, b[i].likelihood);
+  }
 }
 
 // The follower ties each percept to the robot step under way when it happened: the robot steps
@@ -440,6 +513,21 @@ TEST(FollowerReview, LaterEvidenceRaisesARightStepAndLowersAWrongOne) {
               << review.confidence << "\n";
     EXPECT_TRUE(f.follower->finish(3.1).empty());  // reviewed once
   }
+}
+
+// The decision bound: certainty when the leader's timing is first perceived, chance (0.5
+// between two feet) at the slack and after it, linear between; no slack (or none known yet):
+// chance at once.
+TEST(FollowerDecision, TheBoundCollapsesLinearlyFromCertaintyToChanceOverTheSlack) {
+  EXPECT_EQ(human::calcDecisionBound(0, 0.2), 1.0);
+  EXPECT_NEAR(human::calcDecisionBound(0.05, 0.2), 0.875, 1e-15);
+  EXPECT_NEAR(human::calcDecisionBound(0.1, 0.2), 0.75, 1e-15);
+  EXPECT_EQ(human::calcDecisionBound(0.2, 0.2), 0.5);
+  EXPECT_EQ(human::calcDecisionBound(0.3, 0.2), 0.5);
+  EXPECT_EQ(human::calcDecisionBound(0.01, -0.05), 0.5);
+  EXPECT_EQ(human::calcDecisionBound(0.01, std::numeric_limits<double>::quiet_NaN()), 0.5);
+  // Its rate: -0.5 / slack per second.
+  EXPECT_NEAR((human::calcDecisionBound(0.11, 0.4) - human::calcDecisionBound(0.1, 0.4)) / 0.01, -0.5 / 0.4, 1e-9);
 }
 
 TEST(FollowerDecision, FamiliarityGrowsTowardsOneAndSharpensThePrior) {

@@ -305,6 +305,9 @@ std::vector<ConfigKey> makeTable() {
       flag("human.haptic", "on", "off", "touch: the hands' spacing (off: the ablation)", DUET_FIELD(bool, p.partner.haptic)),
       flag("human.visual", "on", "off", "sight of the robot's torso, sway and feet (off: the ablation)",
            DUET_FIELD(bool, p.partner.visual)),
+      flag("human.deliberation", "on", "off",
+           "the follower starts a step once its evidence reaches a collapsing bound (off: on the leader's timing, the ablation)",
+           DUET_FIELD(bool, p.partner.follower.deliberate)),
       flag("human.audio", "on", "off", "hearing the robot's speech (off: the ablation)", DUET_FIELD(bool, p.partner.audio)),
       // The palm contact between the partners' hands.
       number("hands.stiffness_N_per_m", "N/m", between(1e2, 7.5e4), "palm contact: normal stiffness",

@@ -130,6 +130,8 @@ void BalanceController::startStep(int foot, const FootPose& target, double t) {
   s.t_lift = t + p_.weight_shift_s;
   s.t_land = s.t_lift + p_.swing_s;
   s.t_done = s.t_land + p_.double_support_s;
+  s.path_from = s.from;
+  s.t_path = s.t_lift;
   step_ = s;
   planZmp(t);
 }
@@ -145,9 +147,22 @@ bool BalanceController::changeStep(int foot, const FootPose& target, double t) {
 
 bool BalanceController::retarget(const FootPose& target, double t) {
   if (!step_ || t >= step_->t_lift + p_.retarget_until * p_.swing_s || step_->landed) return false;
-  step_->to = target;
+  Step& s = *step_;
+  if (s.lifted && (target.p != s.to.p || target.yaw != s.to.yaw)) {
+    s.path_from = calcSwingPose(s, t);
+    s.t_path = t;
+  }
+  s.to = target;
   knots_.back().p = 0.5 * (calcSoleCenter(feet_[1 - step_->foot]) + calcSoleCenter(target));
   return true;
+}
+
+FootPose BalanceController::calcSwingPose(const Step& step, double t) const {
+  const double s = smoothstep5((t - step.t_path) / std::max(step.t_land - step.t_path, 1e-9));
+  FootPose f = step.path_from;
+  f.p += s * (step.to.p - step.path_from.p);
+  f.yaw += s * (step.to.yaw - step.path_from.yaw);
+  return f;
 }
 
 Eigen::Isometry3d BalanceController::calcAnkleTarget(int foot, double t) const {
@@ -155,9 +170,7 @@ Eigen::Isometry3d BalanceController::calcAnkleTarget(int foot, double t) const {
   double z = 0;
   if (step_ && step_->foot == foot && step_->lifted && !step_->landed) {
     const double tau = std::clamp((t - step_->t_lift) / p_.swing_s, 0.0, 1.0);
-    const double s = smoothstep5(tau);
-    f.p = step_->from.p + s * (step_->to.p - step_->from.p);
-    f.yaw = step_->from.yaw + s * (step_->to.yaw - step_->from.yaw);
+    f = calcSwingPose(*step_, t);
     z = p_.step_height_m * 64 * std::pow(tau * (1 - tau), 3);
   }
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();

@@ -114,7 +114,7 @@ bool Follower::isAnswered(const Percept& pc, bool& reviewable) {
     // Without sight of the feet: each robot step shows one weight shift, one torso turn and
     // one sentence; the k-th episode belongs to the k-th step (counted on arrival), and an
     // episode's later levels to its step.
-    const int robot_step = pc.level > 1 ? episode_step_[pc.channel] : ++per_step_seen_[pc.channel];
+    const int robot_step = pc.t_episode < pc.t_stimulus ? episode_step_[pc.channel] : ++per_step_seen_[pc.channel];
     episode_step_[pc.channel] = robot_step;
     reviewable = robot_step == steps_;
     return robot_step <= steps_;
@@ -194,12 +194,15 @@ std::vector<FollowerEvent> Follower::finish(double t) {
   return events;
 }
 
+double calcDecisionBound(double waited_s, double slack_s) {
+  if (!(slack_s > 0) || waited_s >= slack_s) return 0.5;
+  return 1.0 - 0.5 * std::max(0.0, waited_s) / slack_s;
+}
+
 bool Follower::evidenceReachesBound(double t) const {
+  if (!p_.deliberate) return true;
   const double slack = perception_.calcRobotStepPeriod(go_tick_t_) - balance_.stepDuration();
-  const double waited = t - go_tick_t_;
-  if (!(slack > 0) || waited >= slack) return true;  // NaN (no rhythm seen yet): no time to wait
-  const double bound = 1.0 - 0.5 * waited / slack;
-  return decision_.footPosterior(pattern_, decision_.bestFoot(pattern_)) >= bound;
+  return decision_.footPosterior(pattern_, decision_.bestFoot(pattern_)) >= calcDecisionBound(t - go_tick_t_, slack);
 }
 
 void Follower::reconsiderFoot(double t) {

@@ -65,7 +65,6 @@ std::vector<double> calcReadingLikelihood(const Eigen::Vector2d& x_read, double 
 }
 
 bool Perception::push(Percept p) {
-  if (p.level <= 1) p.t_episode = p.t_stimulus;
   if (p.t_episode < p_.attend_after_s) return false;
   auto at = std::upper_bound(pending_.begin(), pending_.end(), p.t,
                              [](double t, const Percept& q) { return t < q.t; });
@@ -247,7 +246,7 @@ bool Perception::hear(const SpeechCue& s) {
   }
   // Words spread evenly over the sentence: the last content word ends at this share of it.
   const double t_end = s.t_start + s.duration_s * double(last + 1) / double(words.size());
-  return push({t_end + delay(p_.audio), t_end, PerceptChannel::Audio, l, 1.0, 0});
+  return push({t_end + delay(p_.audio), t_end, PerceptChannel::Audio, l, 1.0, 0, t_end});
 }
 
 int Perception::countRobotLandings(double t) const {

@@ -70,7 +70,8 @@ class BalanceController {
   bool changeStep(int foot, const FootPose& target, double t);
   /// Whether the step under way has lifted its foot (false when standing).
   bool hasLifted() const { return step_ && step_->lifted; }
-  /// Moves the landing target while the swing is early enough (params().retarget_until).
+  /// Moves the landing target while the swing is early enough (params().retarget_until). In
+  /// swing the foot turns from where it is towards the new target over the remaining swing.
   /// @return whether it was taken.
   bool retarget(const FootPose& target, double t);
 
@@ -104,7 +105,13 @@ class BalanceController {
     FootPose from, to;
     double t_start, t_lift, t_land, t_done;
     bool lifted = false, landed = false;
+    /// The swing goes from `path_from` at t_path to `to` at t_land: lift-off's foot, or where
+    /// the foot was when the target moved in swing (the path turns, it does not jump).
+    FootPose path_from;
+    double t_path = 0;
   };
+  /// The swing foot's horizontal pose on its path at t.
+  FootPose calcSwingPose(const Step& s, double t) const;
   struct Knot {
     double t;
     Eigen::Vector2d p;

@@ -31,6 +31,15 @@ bool isLegJoint(const std::string& name);
 /// turned back by its ankles and hips (the standing reflexes, Horak & Nashner 1986).
 Eigen::Matrix3d calcPelvisOrientationCommand(double yaw, const Eigen::Matrix3d& R_W_pelvis, double tilt_gain);
 
+/// The posterior the best foot needs to start a step `waited_s` after the leader's timing was
+/// perceived: linear from 1 (certainty) at 0 to 0.5 (chance between two feet) at `slack_s`,
+/// the latest start that keeps the follower in the leader's rhythm (the leader's step period
+/// less its own step's duration); 0.5 from then on, and at once when slack_s is not > 0 (no
+/// time to wait, or no rhythm seen yet: NaN). A bound that collapses as the cost of time grows
+/// is the optimal policy of a bounded accumulator (Drugowitsch et al. 2012, J Neurosci
+/// 32:3612); the linear shape is this model's choice.
+double calcDecisionBound(double waited_s, double slack_s);
+
 /// Joint impedance of the trunk and arms (docs/parameters.md gives the sources).
 struct ImpedanceParams {
   /// Shoulder flexion / elbow flexion stiffness, N m/rad (Shadmehr & Mussa-Ivaldi 1994).
@@ -59,6 +68,10 @@ struct FollowerParams {
   double capture_gain = 0.0;  ///< off by default: in 30-s trials it made falls more frequent
   double capture_limit_m = 0.10;
   double prior_exposure_steps = 0;   ///< steps danced before this trial (familiarity)
+  /// Whether the follower deliberates: it starts a step once its evidence reaches the
+  /// collapsing bound (calcDecisionBound). Off: it starts on the leader's timing percept
+  /// whatever its evidence (the ablation).
+  bool deliberate = true;
   double pelvis_offset_tau_s = 0.1;  ///< low-pass of the measured pelvis-COM offset
   /// Counter-tilt of the legs' pelvis command per radian of measured pelvis tilt, rad/rad
   /// (calcPelvisOrientationCommand): people keep the pelvis upright in space with ankle and hip
@@ -141,11 +154,8 @@ class Follower {
 
  private:
   void decide(const FollowerInput& in, FollowerOutput& out);
-  /// Whether the evidence for the best foot has reached the bound at t: it collapses linearly
-  /// from certainty (1) when the leader's timing was perceived (go) to chance (0.5) at the
-  /// latest start that keeps the follower in the leader's rhythm, go + (leader's step period
-  /// - its own step duration) (Drugowitsch et al. 2012: with a cost of time the optimal bound
-  /// collapses; the linear shape is this model's choice). docs/follower.md.
+  /// Whether the best foot's posterior has reached calcDecisionBound at t (always when not
+  /// deliberating).
   bool evidenceReachesBound(double t) const;
   /// Before lift-off, the step of the other foot when the evidence now favours that foot:
   /// the weight shift turns to the other side (a correction). After lift-off the foot stays.

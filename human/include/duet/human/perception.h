@@ -115,7 +115,7 @@ struct Percept {
   /// 1: the detector's first crossing of its threshold (a new episode); k > 1: the same
   /// episode's signal has grown past k thresholds (0 for speech, which has no level).
   int level = 0;
-  /// When the episode's first crossing happened (t_stimulus of its level 1), s: what robot
+  /// When the episode's first crossing happened (its first percept's t_stimulus), s: what robot
   /// step a later level belongs to.
   double t_episode = 0;
 };
@@ -160,7 +160,8 @@ class Perception {
     double t_start = 0;  ///< s, the first crossing's
   };
   /// The level a reading of magnitude m reports, 0 when none: the first crossing of thr when
-  /// `may_start` (level 1), or, within the episode, a new multiple of thr. The episode ends
+  /// `may_start` (level 1: the threshold is what was crossed), or, within the episode, a new
+  /// multiple of thr (a jump is read at its size on the next tick). The episode ends
   /// below half the threshold when `rearm_below_half` (else the caller ends it).
   int calcNewLevel(Episode& e, double m, double thr, bool may_start, bool rearm_below_half = true) const;
   double draw(double sd);
