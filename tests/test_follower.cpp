@@ -73,6 +73,54 @@ TEST(FollowerBalance, AStepLiftsAndLandsOnTheTarget) {
   EXPECT_LT((b.feet()[1].p - Eigen::Vector2d(0.13, -0.08)).norm(), 1e-12);
 }
 
+// A target moved in swing turns the foot's path from where it is (a swing foot cannot jump):
+// the ankle command one tick after the move is within one tick's travel of the one before, and
+// the foot lands on the new target at the planned time.
+TEST(FollowerBalance, ATargetMovedInSwingTurnsThePathWithoutAJump) {
+  auto b = makeBalance();
+  b.startStep(1, human::FootPose{{0.13, -0.08}, 0}, 0.0);
+  const double dt = 1e-3, t_move = b.params().weight_shift_s + 0.4 * b.params().swing_s;
+  const human::FootPose moved{{-0.05, -0.20}, 0};
+  Eigen::Vector3d before = Eigen::Vector3d::Zero();
+  double max_step = 0, t_land = -1;
+  for (int k = 0; k < 2000; ++k) {
+    const double t = k * dt;
+    if (std::abs(t - t_move) < 0.5 * dt) ASSERT_TRUE(b.retarget(moved, t));
+    const auto out = b.update(t, dt, Eigen::Vector2d::Zero());
+    const Eigen::Vector3d p = out.X_W_ankle[1].translation();
+    if (k > 0 && out.swinging[1]) max_step = std::max(max_step, (p - before).head<2>().norm());
+    before = p;
+    if (out.landing) t_land = t;
+  }
+  // The fastest the unmoved path goes: 0.15 m in 0.5 s with the quintic's peak speed 1.875x
+  // the mean, 0.56 m/s, i.e. 0.56 mm a tick; the turned path starts from rest again. A jump to
+  // the new path would be tens of millimetres.
+  EXPECT_LT(max_step, 1.0e-3);
+  EXPECT_NEAR(t_land, b.params().weight_shift_s + b.params().swing_s, 1.5e-3);
+  EXPECT_LT((b.feet()[1].p - moved.p).norm(), 1e-12);
+}
+
+// The foot may change before lift-off (the weight shift starts again towards the other stance
+// foot), not after.
+TEST(FollowerBalance, TheFootChangesBeforeLiftOffOnly) {
+  auto b = makeBalance();
+  b.startStep(1, human::FootPose{{0.13, -0.08}, 0}, 0.0);
+  int lifted_foot = -1;
+  double t_lift = -1;
+  for (int k = 0; k < 2000; ++k) {
+    const double t = k * 1e-3;
+    if (k == 100) EXPECT_TRUE(b.changeStep(0, human::FootPose{{0.13, 0.08}, 0}, t));
+    const auto out = b.update(t, 1e-3, Eigen::Vector2d::Zero());
+    if (out.liftoff) {
+      lifted_foot = out.foot, t_lift = t;
+      EXPECT_FALSE(b.changeStep(1, human::FootPose{{0.13, -0.08}, 0}, t + 1e-3));
+    }
+  }
+  EXPECT_EQ(lifted_foot, 0);
+  EXPECT_NEAR(t_lift, 0.1 + b.params().weight_shift_s, 1.5e-3);
+  EXPECT_LT((b.feet()[0].p - Eigen::Vector2d(0.13, 0.08)).norm(), 1e-12);
+}
+
 // The legs' pelvis command turns against the measured tilt by the gain, about the tilt's own
 // axis, and keeps the walking yaw: the measured pelvis rolled 0.05 rad and pitched 0.03 rad at
 // yaw pi (the follower facing the robot).
