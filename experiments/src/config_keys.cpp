@@ -308,6 +308,9 @@ std::vector<ConfigKey> makeTable() {
       flag("human.deliberation", "on", "off",
            "the follower starts a step once its evidence reaches a collapsing bound (off: on the leader's timing, the ablation)",
            DUET_FIELD(bool, p.partner.follower.deliberate)),
+      number("human.expected_step_period_s", "s", between(0.2, 10),
+             "the leader's step period the follower expects before it has seen two robot steps",
+             DUET_D(p.partner.follower.expected_step_period_s)),
       flag("human.audio", "on", "off", "hearing the robot's speech (off: the ablation)", DUET_FIELD(bool, p.partner.audio)),
       // The palm contact between the partners' hands.
       number("hands.stiffness_N_per_m", "N/m", between(1e2, 7.5e4), "palm contact: normal stiffness",

@@ -201,7 +201,8 @@ double calcDecisionBound(double waited_s, double slack_s) {
 
 bool Follower::evidenceReachesBound(double t) const {
   if (!p_.deliberate) return true;
-  const double slack = perception_.calcRobotStepPeriod(go_tick_t_) - balance_.stepDuration();
+  const double seen = perception_.calcRobotStepPeriod(go_tick_t_);
+  const double slack = (std::isnan(seen) ? p_.expected_step_period_s : seen) - balance_.stepDuration();
   return decision_.footPosterior(pattern_, decision_.bestFoot(pattern_)) >= calcDecisionBound(t - go_tick_t_, slack);
 }
 

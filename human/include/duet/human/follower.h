@@ -72,6 +72,9 @@ struct FollowerParams {
   /// collapsing bound (calcDecisionBound). Off: it starts on the leader's timing percept
   /// whatever its evidence (the ablation).
   bool deliberate = true;
+  /// The leader's step period the follower expects until it has seen two robot steps land, s:
+  /// the dance's step rate (method.md: one step per second).
+  double expected_step_period_s = 1.0;
   double pelvis_offset_tau_s = 0.1;  ///< low-pass of the measured pelvis-COM offset
   /// Counter-tilt of the legs' pelvis command per radian of measured pelvis tilt, rad/rad
   /// (calcPelvisOrientationCommand): people keep the pelvis upright in space with ankle and hip
@@ -155,7 +158,8 @@ class Follower {
  private:
   void decide(const FollowerInput& in, FollowerOutput& out);
   /// Whether the best foot's posterior has reached calcDecisionBound at t (always when not
-  /// deliberating).
+  /// deliberating); the slack is the leader's step period seen (else expected_step_period_s)
+  /// less the follower's own step duration.
   bool evidenceReachesBound(double t) const;
   /// Before lift-off, the step of the other foot when the evidence now favours that foot:
   /// the weight shift turns to the other side (a correction). After lift-off the foot stays.
