@@ -117,6 +117,13 @@ int runBench(const ModelOptions& o, double duration, double walk_duration, doubl
             << "  duet real-time factor                    " << hold.real_time_factor << "x" << vs(hold.cpu_real_time_factor) << "\n"
             << "  MuJoCo twin real-time factor             " << twin.real_time_factor << "x" << vs(twin.cpu_real_time_factor) << "\n"
             << "  duet / MuJoCo twin (CPU time)            " << hold.cpu_real_time_factor / twin.cpu_real_time_factor << "\n";
+  // What Simbody alone takes per step of that scene bounds what any change to duet's code can reach.
+  const double floor_step_s = duet::experiments::timeSimbodyFloor(*hold_sim);
+  const double floor_rtf = hold_sim->params().control_period_s / floor_step_s;
+  std::cout << "Simbody floor for the coupled scene (realize + solve, no controllers)\n"
+            << "  per step                                 " << floor_step_s * 1e6 << " us CPU\n"
+            << "  real-time factor (CPU time)              " << floor_rtf << "x, " << floor_rtf / humanoid_rtf
+            << " x MuJoCo humanoid, " << floor_rtf / twin.cpu_real_time_factor << " x MuJoCo twin\n";
   hold_sim.reset();
   const auto b = duet::experiments::runBench(model, duration, walk_duration, trial_duration);
   const auto& s = b.standing;

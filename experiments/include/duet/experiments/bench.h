@@ -43,6 +43,13 @@ struct TimedRun {
 /// follower's controller ticks, as in every advance()).
 TimedRun runHold(coupling::CoSimulation& sim, double duration_s);
 
+/// Simbody's own cost of one 2 ms step of `sim`'s scene, nothing of duet's controllers: the
+/// Position stage invalidated (as an integration step does), the Dynamics stage realized (every
+/// force element's forces included) and one articulated-body solve of all the mobilities.
+/// Averaged over `steps` evaluations of the state as it is, on the process's CPU time: the
+/// bound below which no change to duet's own code takes a coupled tick. @return CPU s per step.
+double timeSimbodyFloor(coupling::CoSimulation& sim, int steps = 2000);
+
 /// `walk_s` <= 0 skips the walking figures, `trial_s` <= 0 the coupled trial's.
 BenchResult runBench(std::shared_ptr<const robot::RobotModel> model, double duration_s = 10.0,
                      double walk_s = 30.0, double trial_s = 30.0);
