@@ -118,12 +118,18 @@ int runBench(const ModelOptions& o, double duration, double walk_duration, doubl
             << "  MuJoCo twin real-time factor             " << twin.real_time_factor << "x" << vs(twin.cpu_real_time_factor) << "\n"
             << "  duet / MuJoCo twin (CPU time)            " << hold.cpu_real_time_factor / twin.cpu_real_time_factor << "\n";
   // What Simbody alone takes per step of that scene bounds what any change to duet's code can reach.
-  const double floor_step_s = duet::experiments::timeSimbodyFloor(*hold_sim);
-  const double floor_rtf = hold_sim->params().control_period_s / floor_step_s;
-  std::cout << "Simbody floor for the coupled scene (realize + solve, no controllers)\n"
-            << "  per step                                 " << floor_step_s * 1e6 << " us CPU\n"
-            << "  real-time factor (CPU time)              " << floor_rtf << "x, " << floor_rtf / humanoid_rtf
-            << " x MuJoCo humanoid, " << floor_rtf / twin.cpu_real_time_factor << " x MuJoCo twin\n";
+  const auto floor = duet::experiments::timeSimbodyFloor(*hold_sim);
+  auto floorLine = [&](const char* label, double step_s) {
+    const double rtf = hold_sim->params().control_period_s / step_s;
+    std::ostringstream o;
+    o << label << step_s * 1e6 << " us CPU, " << rtf << "x real time, " << rtf / humanoid_rtf
+      << " x MuJoCo humanoid, " << rtf / twin.cpu_real_time_factor << " x MuJoCo twin\n";
+    return o.str();
+  };
+  std::cout << "Simbody floor for the coupled scene (realize + solve, no controllers), per 2 ms step\n"
+            << floorLine("  realize + Simbody's solve               ", floor.simbody_s)
+            << floorLine("  realize + duet's tree-by-tree solve     ", floor.duet_s)
+            << floorLine("  realize alone (Dynamics stage)          ", floor.realize_s);
   hold_sim.reset();
   const auto b = duet::experiments::runBench(model, duration, walk_duration, trial_duration);
   const auto& s = b.standing;

@@ -6,7 +6,8 @@ add_library(duet_multibody
   src/builder.cpp
   src/joint_servo.cpp
   src/sensors.cpp
-  src/kinematics.cpp)
+  src/kinematics.cpp
+  src/articulated_tree.cpp)
 add_library(duet::multibody ALIAS duet_multibody)
 target_include_directories(duet_multibody PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

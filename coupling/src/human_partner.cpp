@@ -490,6 +490,21 @@ std::vector<SimTK::MobilizedBodyIndex> HumanPartner::servoedJointBodies() const 
   return out;
 }
 
+void HumanPartner::fillServoAccelerations(const SimTK::State& s, SimTK::Vector& udot) const {
+  if (servo_slots_.empty())  // the slots are fixed once the Model stage is realized
+    for (std::size_t i = 0; i < joints_.size(); ++i)
+      if (human::isLegJoint(joints_[i])) {
+        const SimTK::MobilizedBody& body = matter_.getMobilizedBody(joint_body_[i]);
+        servo_slots_.push_back(ServoSlot{int(i), int(body.getFirstQIndex(s)), int(body.getFirstUIndex(s))});
+      }
+  const double* q = s.getQ().getContiguousScalarData();
+  const double* u = s.getU().getContiguousScalarData();
+  double* ud = udot.updContiguousScalarData();
+  for (const ServoSlot& slot : servo_slots_)
+    ud[slot.u] = multibody::servoAcceleration(p_.leg_servo, (*q_c_)[slot.joint], (*qdot_c_)[slot.joint],
+                                              q[slot.q], u[slot.u]);
+}
+
 std::vector<human::FollowerEvent> HumanPartner::takeEvents() {
   std::vector<human::FollowerEvent> e;
   e.swap(events_);

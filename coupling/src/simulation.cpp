@@ -124,6 +124,9 @@ CoSimulation::CoSimulation(std::shared_ptr<const robot::RobotModel> model, Simul
   if (!p.weld_base) roots.push_back(robot_->built().root);
   if (partner_) roots.push_back(partner_->root());
   for (auto b : roots) free_quaternions_.push_back(matter_.getMobilizedBody(b).getFirstQIndex(state_));
+  if (partner_)
+    partner_tree_ = std::make_unique<multibody::ArticulatedTree>(matter_, state_, partner_->root(),
+                                                                 partner_->servoedJointBodies());
   fault_nan_at_s_ = readFaultTime();
 }
 
@@ -163,17 +166,25 @@ void CoSimulation::placeStanding(const std::vector<double>& q, double x, double 
 }
 
 void CoSimulation::evaluate() {
-  // Dynamics stage (kinematics, forces, prescribed servo accelerations), then one solve: with the
-  // robot alone only its base is free (Robot::calcAccelerations, half the cost), otherwise one
-  // articulated-body solve; both cheaper than realizing the Acceleration stage, which Simbody
-  // runs through its general constrained solver.
   system_.realize(state_, SimTK::Stage::Dynamics);
-  const SimTK::Vector& f_u = system_.getMobilityForces(state_, SimTK::Stage::Dynamics);
-  const SimTK::Vector_<SimTK::SpatialVec>& F_B = system_.getRigidBodyForces(state_, SimTK::Stage::Dynamics);
-  if (partner_)
-    matter_.calcAccelerationIgnoringConstraints(state_, f_u, F_B, udot_, A_GB_);
-  else
-    robot_->calcAccelerations(state_, f_u, F_B, udot_, A_GB_);
+  calcAccelerations(state_, udot_, A_GB_);
+}
+
+void CoSimulation::calcAccelerations(const SimTK::State& s, SimTK::Vector& udot,
+                                     SimTK::Vector_<SimTK::SpatialVec>& A_GB) const {
+  // Each tree by itself (no constraint joins them, so the mass matrix is block diagonal): the
+  // robot's only free mobilities are its base's (Robot::calcAccelerations, Newton-Euler), the
+  // follower's by the articulated-body algorithm on its tree alone (multibody::ArticulatedTree).
+  // Both are cheaper than Simbody's articulated-body solve of the whole system, and far cheaper
+  // than realizing the Acceleration stage, which Simbody runs through its general constrained
+  // solver.
+  const SimTK::Vector& f_u = system_.getMobilityForces(s, SimTK::Stage::Dynamics);
+  const SimTK::Vector_<SimTK::SpatialVec>& F_B = system_.getRigidBodyForces(s, SimTK::Stage::Dynamics);
+  robot_->calcAccelerations(s, f_u, F_B, udot, A_GB);  // zeroes the follower's entries
+  if (partner_) {
+    partner_->fillServoAccelerations(s, udot);
+    partner_tree_->calcAccelerations(s, f_u, F_B, udot, A_GB);
+  }
 }
 
 void CoSimulation::advance(const Controller& controller) {

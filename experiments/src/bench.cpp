@@ -53,20 +53,29 @@ TimedRun runHold(coupling::CoSimulation& sim, double duration_s) {
   return r;
 }
 
-double timeSimbodyFloor(coupling::CoSimulation& sim, int steps) {
+FloorTimes timeSimbodyFloor(coupling::CoSimulation& sim, int steps) {
   SimTK::State& s = sim.updState();
   const SimTK::MultibodySystem& system = sim.system();
   SimTK::Vector udot;
   SimTK::Vector_<SimTK::SpatialVec> A_GB;
-  const double cpu0 = processCpuSeconds();
-  for (int i = 0; i < steps; ++i) {
-    s.updQ()[0] += 0;  // invalidates Position and above, as an integration step does
-    system.realize(s, SimTK::Stage::Dynamics);
+  auto cpuPerStep = [&](auto&& solve) {
+    const double cpu0 = processCpuSeconds();
+    for (int i = 0; i < steps; ++i) {
+      s.updQ()[0] += 0;  // invalidates Position and above, as an integration step does
+      system.realize(s, SimTK::Stage::Dynamics);
+      solve();
+    }
+    return (processCpuSeconds() - cpu0) / steps;
+  };
+  FloorTimes t;
+  t.realize_s = cpuPerStep([] {});
+  t.simbody_s = cpuPerStep([&] {
     sim.matter().calcAccelerationIgnoringConstraints(s, system.getMobilityForces(s, SimTK::Stage::Dynamics),
                                                      system.getRigidBodyForces(s, SimTK::Stage::Dynamics),
                                                      udot, A_GB);
-  }
-  return (processCpuSeconds() - cpu0) / steps;
+  });
+  t.duet_s = cpuPerStep([&] { sim.calcAccelerations(s, udot, A_GB); });
+  return t;
 }
 
 BenchResult runBench(std::shared_ptr<const robot::RobotModel> model, double duration_s,

@@ -254,8 +254,6 @@ void Robot::calcAccelerations(const SimTK::State& s, const SimTK::Vector& mobili
   using SimTK::Mat33;
   using SimTK::SpatialVec;
   using SimTK::Vec3;
-  if (!isAloneInSystem(s))
-    throw std::logic_error("Robot::calcAccelerations: the system has mobilities besides the robot's");
   fillServoAccelerations(s, udot);
   // Body accelerations A0 with the joints' accelerations and the base's at zero.
   matter_.calcBodyAccelerationFromUDot(s, udot, A_GB);

@@ -100,6 +100,9 @@ class HumanPartner {
   /// The bodies of the position-servoed leg joints, and their servo gains.
   std::vector<SimTK::MobilizedBodyIndex> servoedJointBodies() const;
   const multibody::ServoParams& legServo() const { return p_.leg_servo; }
+  /// Writes each servoed leg joint's udot entry: its servo law, as its prescribed Motion gives
+  /// it (the other entries are left as they are). Position and velocity of the state.
+  void fillServoAccelerations(const SimTK::State& s, SimTK::Vector& udot) const;
   const HandContact& hands() const { return *hands_; }
   /// Events since the last call (decisions, commits, lift-offs, landings, reviews).
   std::vector<human::FollowerEvent> takeEvents();
@@ -142,6 +145,10 @@ class HumanPartner {
   std::vector<std::string> joints_;              ///< revolute joints, follower order
   std::vector<SimTK::MobilizedBodyIndex> joint_body_;
   std::shared_ptr<std::vector<double>> q_c_, qdot_c_;  ///< leg servo commands (all joints)
+  struct ServoSlot {
+    int joint, q, u;  ///< index into joints_, and the joint's q and u in the state
+  };
+  mutable std::vector<ServoSlot> servo_slots_;  ///< fillServoAccelerations', filled on first use
   Impedance* impedance_ = nullptr;               ///< owned by its Force::Custom
   HandContact* hands_ = nullptr;                 ///< owned by its Force::Custom
   std::array<SimTK::Vec3, 2> palm_point_H_;      ///< on each human hand body

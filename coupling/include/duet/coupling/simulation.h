@@ -14,6 +14,7 @@
 
 #include "duet/coupling/ground_contact.h"
 #include "duet/coupling/human_partner.h"
+#include "duet/multibody/articulated_tree.h"
 #include "duet/robot/robot.h"
 
 namespace duet::coupling {
@@ -92,6 +93,12 @@ class CoSimulation {
   /// evaluation, i.e. at the start of the current control period while a Controller runs.
   const SimTK::Vector& getUDot() const { return udot_; }
   const SimTK::Vector_<SimTK::SpatialVec>& getBodyAccelerations() const { return A_GB_; }
+  /// The forward dynamics advance() integrates, on a state `s` of this system with its Dynamics
+  /// stage realized: generalized accelerations udot and body spatial accelerations A_GB
+  /// (Ground), resized to the system. Solved tree by tree (robot, follower), which equals
+  /// Simbody's articulated-body solve of the whole system to round-off.
+  void calcAccelerations(const SimTK::State& s, SimTK::Vector& udot,
+                         SimTK::Vector_<SimTK::SpatialVec>& A_GB) const;
   /// Joint commands for the robot (see robot::Robot::setCommands).
   void setCommands(const std::vector<double>& q_c, const std::vector<double>& qdot_c = {});
 
@@ -120,6 +127,7 @@ class CoSimulation {
   class ExternalForces;
   ExternalForces* external_ = nullptr;  ///< owned by its Force::Custom
   std::unique_ptr<HumanPartner> partner_;
+  std::unique_ptr<multibody::ArticulatedTree> partner_tree_;  ///< the follower's forward dynamics
   std::vector<int> free_quaternions_;    ///< first q of each Free mobilizer (w, x, y, z)
   int sole_box_[2] = {-1, -1};
   SimTK::State state_;

@@ -43,12 +43,17 @@ struct TimedRun {
 /// follower's controller ticks, as in every advance()).
 TimedRun runHold(coupling::CoSimulation& sim, double duration_s);
 
-/// Simbody's own cost of one 2 ms step of `sim`'s scene, nothing of duet's controllers: the
-/// Position stage invalidated (as an integration step does), the Dynamics stage realized (every
-/// force element's forces included) and one articulated-body solve of all the mobilities.
-/// Averaged over `steps` evaluations of the state as it is, on the process's CPU time: the
-/// bound below which no change to duet's own code takes a coupled tick. @return CPU s per step.
-double timeSimbodyFloor(coupling::CoSimulation& sim, int steps = 2000);
+/// Simbody's own cost of one step of a scene, nothing of duet's controllers, CPU s per step.
+/// Each evaluation invalidates the Position stage (as an integration step does) and realizes
+/// the Dynamics stage (every force element's forces included); then:
+struct FloorTimes {
+  double realize_s = 0;  ///< nothing more: the bound below which no change to duet's code goes
+  double simbody_s = 0;  ///< Simbody's articulated-body solve of all the mobilities
+  double duet_s = 0;     ///< CoSimulation::calcAccelerations (tree by tree), what duet runs
+};
+/// FloorTimes of `sim`'s scene, averaged over `steps` evaluations of its state as it is, on
+/// the process's CPU time.
+FloorTimes timeSimbodyFloor(coupling::CoSimulation& sim, int steps = 2000);
 
 /// `walk_s` <= 0 skips the walking figures, `trial_s` <= 0 the coupled trial's.
 BenchResult runBench(std::shared_ptr<const robot::RobotModel> model, double duration_s = 10.0,

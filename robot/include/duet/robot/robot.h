@@ -122,21 +122,23 @@ class Robot {
   /// Reads all sensors. Requires the Dynamics stage and the bodies' spatial accelerations
   /// A_GB (one per body, Ground; e.g. from SimbodyMatterSubsystem::calcAccelerationIgnoringConstraints).
   RobotSensors readSensors(const SimTK::State& s, const SimTK::Vector_<SimTK::SpatialVec>& A_GB) const;
-  /// Forward dynamics of a system that holds this robot and nothing else (no other mobilities).
   /// The joint servos' gains (bandwidth, damping ratio), as built.
   const ServoParams& servo() const { return servo_; }
-  /// Every servoed joint's acceleration is its servo law (as its prescribed Motion gives it), so
+  /// Forward dynamics of the robot's own tree. Every servoed joint's acceleration is its servo
+  /// law (as its prescribed Motion gives it), so
   /// only the free base's six are unknown: the body accelerations are computed with the base's
   /// at zero, then the base's follows from Newton-Euler for the whole robot (its momentum rate
   /// equals the applied forces) with its spatial inertia about the base origin. The same
   /// equations as SimbodyMatterSubsystem::calcAccelerationIgnoringConstraints (equal to rounding,
   /// ~1e-15) at about a third of its cost on Debian's Simbody. Outputs udot and the bodies'
   /// spatial accelerations A_GB (Ground). Dynamics stage; `mobilityForces` and `bodyForces` are
-  /// the system's applied forces. @throws std::logic_error when the system has other mobilities.
+  /// the system's applied forces. Other trees in the system (the follower) are not solved: their
+  /// udot entries are zero and their A_GB the accelerations that gives; solve them separately
+  /// (their mass matrix is a block of its own: no constraint joins the trees).
   void calcAccelerations(const SimTK::State& s, const SimTK::Vector& mobilityForces,
                          const SimTK::Vector_<SimTK::SpatialVec>& bodyForces, SimTK::Vector& udot,
                          SimTK::Vector_<SimTK::SpatialVec>& A_GB) const;
-  /// True when the system's mobilities are the robot's alone (calcAccelerations applies).
+  /// True when the system's mobilities are the robot's alone (calcAccelerations then solves all).
   bool isAloneInSystem(const SimTK::State& s) const;
 
   /// The servo torques (N m) the commanded motion needs, encoder order, by inverse dynamics
