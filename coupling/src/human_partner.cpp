@@ -387,7 +387,8 @@ void HumanPartner::place(SimTK::State& s, double control_period_s) {
 }
 
 SimTK::Vec3 HumanPartner::calcCom(const SimTK::State& s) const {
-  return multibody::calcMassCenter(matter_, s, bodies_);
+  if (mass_points_.empty()) mass_points_ = multibody::findBodyMassPoints(matter_, s, bodies_);
+  return multibody::calcMassCenter(s, mass_points_);
 }
 
 void HumanPartner::updateGravityCompensation(const SimTK::State& s) {

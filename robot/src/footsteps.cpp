@@ -171,6 +171,7 @@ FootstepPlan::FootstepPlan(const FootPose& left0, const FootPose& right0,
     cur[idx(c.foot)] = s.to;
     steps_.push_back(s);
   }
+  findZmpPoints();
 }
 
 FootstepPlan FootstepPlan::boxStep(int num_steps, double hip_spacing_m, const GaitParams& gait,
@@ -205,6 +206,8 @@ FootstepPlan FootstepPlan::boxStep(int num_steps, double hip_spacing_m, const Ga
 
 std::size_t FootstepPlan::stopAfter(double t) {
   while (!steps_.empty() && steps_.back().t_start > t) steps_.pop_back();
+  support_zmp_.resize(steps_.size());
+  midpoint_zmp_.resize(steps_.size() + 1);
   return steps_.size();
 }
 
@@ -257,16 +260,27 @@ FootPose poseBefore(const std::vector<PlannedStep>& steps, const FootPose initia
 
 }  // namespace
 
+void FootstepPlan::findZmpPoints() {
+  const GaitParams& g = gait_;
+  const int n = static_cast<int>(steps_.size());
+  midpoint_zmp_.clear();
+  support_zmp_.clear();
+  for (int k = 0; k <= n; ++k)
+    midpoint_zmp_.push_back(0.5 * (calcFootZmpPoint(poseBefore(steps_, initial_, Foot::Left, k), Foot::Left, g) +
+                                   calcFootZmpPoint(poseBefore(steps_, initial_, Foot::Right, k), Foot::Right, g)));
+  for (int k = 0; k < n; ++k) {
+    const Foot st = other(steps_[static_cast<std::size_t>(k)].foot);
+    support_zmp_.push_back(calcFootZmpPoint(poseBefore(steps_, initial_, st, k), st, g));
+  }
+}
+
 Eigen::Vector2d FootstepPlan::zmpReference(double t) const {
   const GaitParams& g = gait_;
-  auto midpoint = [&](int k) -> Eigen::Vector2d {  // midpoint of the feet's ZMP points before step k
-    return 0.5 * (calcFootZmpPoint(poseBefore(steps_, initial_, Foot::Left, k), Foot::Left, g) +
-                  calcFootZmpPoint(poseBefore(steps_, initial_, Foot::Right, k), Foot::Right, g));
+  auto midpoint = [&](int k) -> const Eigen::Vector2d& {  // midpoint of the feet's ZMP points before step k
+    return midpoint_zmp_[static_cast<std::size_t>(k)];
   };
-  auto support = [&](int k) -> Eigen::Vector2d {  // where the ZMP sits in step k's single support
-    if (k < 0) return midpoint(0);
-    const Foot st = other(steps_[static_cast<std::size_t>(k)].foot);
-    return calcFootZmpPoint(poseBefore(steps_, initial_, st, k), st, g);
+  auto support = [&](int k) -> const Eigen::Vector2d& {  // where the ZMP sits in step k's single support
+    return k < 0 ? midpoint_zmp_[0] : support_zmp_[static_cast<std::size_t>(k)];
   };
 
   if (steps_.empty() || t < steps_.front().t_start) return midpoint(0);

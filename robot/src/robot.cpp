@@ -118,10 +118,17 @@ Robot::Robot(std::shared_ptr<const RobotModel> model, SimTK::SimbodyMatterSubsys
   }
 }
 
-SimTK::Vec3 Robot::calcCenterOfMass(const SimTK::State& s) const { return multibody::calcMassCenter(matter_, s, bodies_); }
+SimTK::Vec3 Robot::calcCenterOfMass(const SimTK::State& s) const {
+  return multibody::calcMassCenter(s, massPoints(s));
+}
 
 SimTK::Vec3 Robot::calcCenterOfMassVelocity(const SimTK::State& s) const {
-  return multibody::calcMassCenterVelocity(matter_, s, bodies_);
+  return multibody::calcMassCenterVelocity(s, massPoints(s));
+}
+
+const std::vector<multibody::BodyMassPoint>& Robot::massPoints(const SimTK::State& s) const {
+  if (mass_points_.empty()) mass_points_ = multibody::findBodyMassPoints(matter_, s, bodies_);
+  return mass_points_;
 }
 
 multibody::ForceTorqueSensor Robot::makeForceTorque(const char* joint, const char* frame) const {

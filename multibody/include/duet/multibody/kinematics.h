@@ -16,4 +16,20 @@ SimTK::Vec3 calcMassCenter(const SimTK::SimbodyMatterSubsystem& matter, const Si
 SimTK::Vec3 calcMassCenterVelocity(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s,
                                    const std::vector<SimTK::MobilizedBodyIndex>& bodies);
 
+/// One body's handle and mass properties, found once for the per-tick forms below (Debian's
+/// Simbody pays a checked cache look-up for each handle and mass property).
+struct BodyMassPoint {
+  const SimTK::MobilizedBody* body;
+  double m;           ///< kg
+  SimTK::Vec3 p_BC;   ///< mass centre, body frame, m
+};
+/// The bodies' handles and mass properties: take them once the system's topology is complete
+/// (handles move while bodies are added) and at the Instance stage or later.
+std::vector<BodyMassPoint> findBodyMassPoints(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s,
+                                              const std::vector<SimTK::MobilizedBodyIndex>& bodies);
+/// calcMassCenter and calcMassCenterVelocity on found bodies: the same arithmetic, so the same
+/// numbers to the last bit.
+SimTK::Vec3 calcMassCenter(const SimTK::State& s, const std::vector<BodyMassPoint>& bodies);
+SimTK::Vec3 calcMassCenterVelocity(const SimTK::State& s, const std::vector<BodyMassPoint>& bodies);
+
 }  // namespace duet::multibody

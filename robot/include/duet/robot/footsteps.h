@@ -121,6 +121,12 @@ class FootstepPlan {
   FootPose initial_[2];
   std::vector<PlannedStep> steps_;
   GaitParams gait_;
+  /// zmpReference's fixed points, found once (the preview asks for hundreds of samples a
+  /// tick): the midpoint of the feet's ZMP points before step k (k = 0..n), and the stance
+  /// foot's ZMP point during step k (k = 0..n-1). Steps only ever drop from the end, which
+  /// leaves the earlier entries as they are.
+  std::vector<Eigen::Vector2d> midpoint_zmp_, support_zmp_;
+  void findZmpPoints();
 };
 
 }  // namespace duet::robot

@@ -13,6 +13,7 @@
 
 #include "duet/multibody/builder.h"
 #include "duet/multibody/joint_servo.h"
+#include "duet/multibody/kinematics.h"
 #include "duet/multibody/sensors.h"
 #include "duet/multibody/urdf_model.h"
 
@@ -179,6 +180,8 @@ class Robot {
   void fillServoAccelerations(const SimTK::State& s, SimTK::Vector& udot) const;
   const std::vector<BodyMass>& bodyMasses(const SimTK::State& s) const;  ///< filled on first use
   mutable std::vector<SimTK::Vec3> origins_;              ///< calcAccelerations' work buffer
+  mutable std::vector<multibody::BodyMassPoint> mass_points_;  ///< bodies_'s, filled on first use
+  const std::vector<multibody::BodyMassPoint>& massPoints(const SimTK::State& s) const;
   mutable std::optional<bool> alone_;                     ///< isAloneInSystem, found on first use
   multibody::ImuSensor imu_;
   std::array<multibody::ForceTorqueSensor, 2> ankle_, wrist_;
