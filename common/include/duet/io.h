@@ -7,6 +7,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <charconv>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -27,11 +28,13 @@ inline constexpr int kGridDigits = 10;
 /// Significant digits of the resolved configuration's values (summary.json "config").
 inline constexpr int kConfigDigits = 12;
 
-/// `v` in printf's %.{digits}g (what an ostream with precision(digits) writes).
+/// `v` in printf's %.{digits}g (what an ostream with precision(digits) writes), in the C
+/// locale: std::to_chars is specified to give printf's text, without its locale and format
+/// parsing (most of the cost of writing a trial's timeseries.csv).
 inline std::string formatSignificant(double v, int digits) {
   char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, digits);
+  return std::string(buf, r.ptr);
 }
 
 /// A CSV field (RFC 4180): quoted, with its quotes doubled, if it holds a comma, quote or newline.
