@@ -22,18 +22,17 @@ Mat3 cross(const Eigen::Vector3d& v) {
   return m;
 }
 
-/// Shifts an articulated inertia from a child's origin to its parent's, r = p_child - p_parent:
-/// S P S^T with S = [1 [r]x; 0 1], the force shift (a force's moment about the parent origin).
-Mat66 shiftInertia(const Mat66& P, const Eigen::Vector3d& r) {
+/// Adds an articulated inertia P about a child's origin to its parent's, about the parent's
+/// origin, r = p_child - p_parent: S P S^T with S = [1 [r]x; 0 1], the force shift (a force's
+/// moment about the parent origin). By 3x3 blocks, P = [A B; B^T C].
+void addShiftedInertia(const Mat66& P, const Eigen::Vector3d& r, Mat66& parent) {
   const Mat3 R = cross(r);
-  const Mat3 A = P.topLeftCorner<3, 3>(), B = P.topRightCorner<3, 3>(), C = P.bottomRightCorner<3, 3>();
-  const Mat3 B_shifted = B + R * C;
-  Mat66 out;
-  out.topLeftCorner<3, 3>() = A + R * B.transpose() + B_shifted * R.transpose();
-  out.topRightCorner<3, 3>() = B_shifted;
-  out.bottomLeftCorner<3, 3>() = B_shifted.transpose();
-  out.bottomRightCorner<3, 3>() = C;
-  return out;
+  const Mat3 B_shifted = P.topRightCorner<3, 3>() + R * P.bottomRightCorner<3, 3>();
+  parent.topLeftCorner<3, 3>() += P.topLeftCorner<3, 3>() + R * P.topRightCorner<3, 3>().transpose() +
+                                  B_shifted * R.transpose();
+  parent.topRightCorner<3, 3>() += B_shifted;
+  parent.bottomLeftCorner<3, 3>() += B_shifted.transpose();
+  parent.bottomRightCorner<3, 3>() += P.bottomRightCorner<3, 3>();
 }
 
 bool isIdentity(const SimTK::Transform& X) {
@@ -146,16 +145,15 @@ void ArticulatedTree::calcAccelerations(const SimTK::State& s, const SimTK::Vect
     Vec6 z_plus;
     if (b.prescribed) {  // udot known: the joint passes the body's whole inertia on
       z_plus = w.z + w.P * w.c + PH * ud[b.u];
-      parent.P += shiftInertia(w.P, r);
     } else {
       const double D = a.dot(PH.head<3>());
       const double eps = f[b.u] - a.dot(w.z.head<3>());
       w.G = PH / D;
       w.nu = eps / D;
-      const Mat66 P_plus = w.P - PH * w.G.transpose();
-      z_plus = w.z + P_plus * w.c + w.G * eps;
-      parent.P += shiftInertia(P_plus, r);
+      w.P.noalias() -= PH * w.G.transpose();  // P becomes P+, what the parent sees
+      z_plus = w.z + w.P * w.c + w.G * eps;
     }
+    addShiftedInertia(w.P, r, parent.P);
     parent.z.head<3>() += z_plus.head<3>() + r.cross(Eigen::Vector3d(z_plus.tail<3>()));
     parent.z.tail<3>() += z_plus.tail<3>();
   }
