@@ -47,11 +47,30 @@ Eigen::Vector3d rotationBetween(const Eigen::Matrix3d& R_a, const Eigen::Matrix3
 
 }  // namespace
 
-HandKinematics calcHandKinematics(const Robot& robot, const SimTK::State& s, int side) {
+HandChain findHandChain(const Robot& robot, const SimTK::State& s, int side) {
   const auto& matter = robot.matter();
-  const LinkFrame& palm = robot.built().link(ReemcNames::hand[side]);
+  const std::vector<SimTK::MobilizedBodyIndex> path =
+      pathToGround(matter, robot.built().link(ReemcNames::hand[side]).body);
+  const auto& names = upperBodyJointNames();
+  HandChain chain;
+  chain.side = side;
+  for (int c = 0; c < kUpperBodyJoints; ++c) {
+    const JointMobilizer& j = robot.built().joint(names[c]);
+    const SimTK::MobilizedBody& mobod = matter.getMobilizedBody(j.body);
+    chain.joints[std::size_t(c)] = HandChain::Joint{&mobod, int(mobod.getFirstUIndex(s)),
+                                                    std::find(path.begin(), path.end(), j.body) != path.end(),
+                                                    mobod.getOutboardFrame(s)};
+  }
+  return chain;
+}
+
+HandKinematics calcHandKinematics(const Robot& robot, const SimTK::State& s, int side) {
+  return calcHandKinematics(robot, s, findHandChain(robot, s, side));
+}
+
+HandKinematics calcHandKinematics(const Robot& robot, const SimTK::State& s, const HandChain& chain) {
   const SimTK::Transform X_GB = robot.findLinkTransformInGround(s, ReemcNames::base);
-  const SimTK::Transform X_GH = robot.findLinkTransformInGround(s, ReemcNames::hand[side]);
+  const SimTK::Transform X_GH = robot.findLinkTransformInGround(s, ReemcNames::hand[chain.side]);
   const Eigen::Matrix3d R_BG = toEigen(X_GB.R()).transpose();
   HandKinematics k;
   const SimTK::Transform X_BH = ~X_GB * X_GH;
@@ -62,17 +81,14 @@ HandKinematics calcHandKinematics(const Robot& robot, const SimTK::State& s, int
   // z, Pin convention) and p_j a point on it, zero for joints not between hand and base. This
   // is Simbody's frame Jacobian restricted to the 16 columns (test_kinematics checks the
   // same Jacobian against finite differences), at a fraction of calcFrameJacobian's cost.
-  const auto& names = upperBodyJointNames();
-  const SimTK::Vector& u = s.getU();
+  const double* u = s.getU().getContiguousScalarData();
   const Eigen::Vector3d p_H(X_GH.p()[0], X_GH.p()[1], X_GH.p()[2]);
   Eigen::Matrix<double, kUpperBodyJoints, 1> qdot;
-  const std::vector<SimTK::MobilizedBodyIndex> path = pathToGround(matter, palm.body);
   for (int c = 0; c < kUpperBodyJoints; ++c) {
-    const JointMobilizer& j = robot.built().joint(names[c]);
-    const SimTK::MobilizedBody& mobod = matter.getMobilizedBody(j.body);
-    qdot[c] = u[mobod.getFirstUIndex(s)];
-    if (std::find(path.begin(), path.end(), j.body) == path.end()) continue;
-    const SimTK::Transform X_GM = mobod.getBodyTransform(s) * mobod.getOutboardFrame(s);
+    const HandChain::Joint& j = chain.joints[std::size_t(c)];
+    qdot[c] = u[j.u];
+    if (!j.on_path) continue;
+    const SimTK::Transform X_GM = j.mobod->getBodyTransform(s) * j.X_BM;
     const Eigen::Vector3d a(X_GM.z()[0], X_GM.z()[1], X_GM.z()[2]);
     const Eigen::Vector3d p_j(X_GM.p()[0], X_GM.p()[1], X_GM.p()[2]);
     k.J.block<3, 1>(0, c) = R_BG * a.cross(p_H - p_j);
@@ -167,7 +183,8 @@ UpperBodyTask::UpperBodyTask(const Robot& robot, UpperBodyParams params, const S
       ramp_(targets_, controller_.params().transition_s),
       commanded_(targets_),
       lowpass_{WrenchLowPass(controller_.params().ft_lowpass_hz, control_period_s),
-               WrenchLowPass(controller_.params().ft_lowpass_hz, control_period_s)} {}
+               WrenchLowPass(controller_.params().ft_lowpass_hz, control_period_s)},
+      chains_{findHandChain(robot, s, 0), findHandChain(robot, s, 1)} {}
 
 void UpperBodyTask::setTargets(const UpperBodyTargets& targets, double t) {
   targets_ = targets;
@@ -185,7 +202,7 @@ void UpperBodyTask::update(const SimTK::State& s, const RobotSensors& sensors,
   const UpperBodyTargetRates rates = ramp_.rates(sensors.t);
   std::array<HandInput, 2> in;
   for (std::size_t side = 0; side < 2; ++side) {
-    const HandKinematics k = calcHandKinematics(robot_, s, int(side));
+    const HandKinematics k = calcHandKinematics(robot_, s, chains_[side]);
     in[side].F_raw = F_raw[side];
     in[side].F_m = F_m[side];
     in[side].X_err = calcPoseError(k.X_BH, commanded_.X_d[side]);

@@ -6,6 +6,8 @@
 #include <Eigen/Geometry>
 #include <Simbody.h>
 
+#include <array>
+
 #include "duet/robot/robot.h"
 #include "duet/robot/upper_body.h"
 
@@ -17,9 +19,26 @@ struct HandKinematics {
   Vector6d V_BH = Vector6d::Zero();       ///< J qdot: [v (m/s); w (rad/s)] relative to the base
 };
 
+/// The 16 upper-body joints' mobilizers as seen from hand `side`, fixed with the topology:
+/// found once for the per-tick form of calcHandKinematics (each handle and name look-up costs).
+struct HandChain {
+  int side = 0;
+  struct Joint {
+    const SimTK::MobilizedBody* mobod;
+    int u;              ///< its mobility in the state
+    bool on_path;       ///< between the palm and Ground (else its Jacobian column is zero)
+    SimTK::Transform X_BM;  ///< its outboard frame
+  };
+  std::array<Joint, kUpperBodyJoints> joints;
+};
+/// Take it once the system's topology is complete (handles move while bodies are added).
+HandChain findHandChain(const Robot& robot, const SimTK::State& s, int side);
+
 /// Hand `side` (0 left, 1 right) at the state's joint positions and velocities (Velocity
 /// stage). The base's own motion does not enter: everything is relative to the pelvis.
 HandKinematics calcHandKinematics(const Robot& robot, const SimTK::State& s, int side);
+/// The same with the chain found once: the same arithmetic, the same numbers to the last bit.
+HandKinematics calcHandKinematics(const Robot& robot, const SimTK::State& s, const HandChain& chain);
 
 /// Pose error X - X_d as the controller uses it: [p - p_d; rotation vector of R R_d^T].
 Vector6d calcPoseError(const Eigen::Isometry3d& X, const Eigen::Isometry3d& X_d);
@@ -123,6 +142,7 @@ class UpperBodyTask {
   UpperBodyTargets commanded_;  ///< at the latest tick
   std::array<double, 2> position_error_{0, 0};
   std::array<WrenchLowPass, 2> lowpass_;
+  std::array<HandChain, 2> chains_;
   /// Called with the raw hand wrenches each tick: accumulates the tare window, then subtracts.
   void tare(double t, std::array<Vector6d, 2>& F_m);
   std::array<Vector6d, 2> bias_{Vector6d::Zero(), Vector6d::Zero()};
