@@ -20,6 +20,7 @@ using namespace duet;
 
 struct Difference {
   double udot = 0, A = 0;  ///< largest difference over the largest magnitude (infinity norms)
+  double JtF = 0;          ///< the same for the follower's J^T F
 };
 
 /// The split against Simbody's solve on a copy of the simulation's state.
@@ -44,10 +45,29 @@ Difference compareWithSimbody(const coupling::CoSimulation& sim) {
         dA = std::max(dA, std::abs(A[b][k][i] - A_ref[b][k][i]));
         A_max = std::max(A_max, std::abs(A_ref[b][k][i]));
       }
-  return {du / u_max, dA / A_max};
+  // J^T F on the follower's tree for forces and moments on every body of the system (varied
+  // by body, of the size of the follower's weights and their moments).
+  SimTK::Vector_<SimTK::SpatialVec> F(sim.matter().getNumBodies());
+  for (int b = 0; b < F.size(); ++b)
+    F[b] = SimTK::SpatialVec(SimTK::Vec3(std::sin(b), std::cos(2.0 * b), 0.5),
+                             SimTK::Vec3(10 * std::cos(b), 5 * std::sin(3.0 * b), -50));
+  const multibody::ArticulatedTree follower(sim.matter(), s, sim.partner()->root(),
+                                            sim.partner()->servoedJointBodies());
+  SimTK::Vector JtF_ref, JtF(s.getNU(), 0.0);
+  sim.matter().multiplyBySystemJacobianTranspose(s, F, JtF_ref);
+  follower.multiplyByJacobianTranspose(s, F, JtF);
+  double dJ = 0, J_max = 0;
+  for (SimTK::MobilizedBodyIndex b : follower.bodies()) {
+    const SimTK::MobilizedBody& body = sim.matter().getMobilizedBody(b);
+    for (int i = body.getFirstUIndex(s); i < body.getFirstUIndex(s) + body.getNumU(s); ++i) {
+      dJ = std::max(dJ, std::abs(JtF[i] - JtF_ref[i]));
+      J_max = std::max(J_max, std::abs(JtF_ref[i]));
+    }
+  }
+  return {du / u_max, dA / A_max, dJ / J_max};
 }
 
-// Every 0.25 s of an 8-s HW trial with the follower holding hands (both stand, then step: the
+// Every 0.25 s of an 8-s HW trial (and the follower's J^T F, its gravity compensation's) with the follower holding hands (both stand, then step: the
 // samples fall in double support and in swing alike). 1e-10 relative: both solves are exact,
 // so they differ by round-off (~1e-15 of the largest acceleration, times the tree's depth).
 TEST(Simulation, TreeByTreeSolveEqualsTheArticulatedBodySolveOfTheCoupledSystem) {
@@ -62,6 +82,7 @@ TEST(Simulation, TreeByTreeSolveEqualsTheArticulatedBodySolveOfTheCoupledSystem)
     const Difference d = compareWithSimbody(sim);
     worst.udot = std::max(worst.udot, d.udot);
     worst.A = std::max(worst.A, d.A);
+    worst.JtF = std::max(worst.JtF, d.JtF);
     ++compared;
   };
   const auto r = experiments::runTrial(test::reemc(), p);
@@ -70,7 +91,9 @@ TEST(Simulation, TreeByTreeSolveEqualsTheArticulatedBodySolveOfTheCoupledSystem)
   EXPECT_GE(compared, 30);
   EXPECT_LT(worst.udot, 1e-10);
   EXPECT_LT(worst.A, 1e-10);
-  std::cout << "largest relative difference: udot " << worst.udot << ", A_GB " << worst.A << "\n";
+  EXPECT_LT(worst.JtF, 1e-12);  // one pass of sums: round-off of the largest term
+  std::cout << "largest relative difference: udot " << worst.udot << ", A_GB " << worst.A
+            << ", follower J^T F " << worst.JtF << "\n";
 }
 
 TEST(Simulation, ArticulatedTreeRejectsATreeItCannotSolve) {

@@ -394,7 +394,6 @@ SimTK::Vec3 HumanPartner::calcCom(const SimTK::State& s) const {
 void HumanPartner::updateGravityCompensation(const SimTK::State& s) {
   SimTK::Vector_<SimTK::SpatialVec>& F = gravity_forces_;  // reused: this runs every tick
   if (F.size() != matter_.getNumBodies()) F.resize(matter_.getNumBodies());
-  F.setToZero();
   const Vec3 g(0, 0, -kGravity);
   if (body_mass_.empty())  // mass properties are fixed from the Instance stage on
     for (SimTK::MobilizedBodyIndex b : bodies_) {
@@ -402,12 +401,15 @@ void HumanPartner::updateGravityCompensation(const SimTK::State& s) {
       const SimTK::MassProperties& mp = body.getBodyMassProperties(s);
       body_mass_.push_back(BodyMass{b, &body, mp.getMass(), mp.getMassCenter()});
     }
-  for (const BodyMass& b : body_mass_) {
+  for (const BodyMass& b : body_mass_) {  // every body of the follower's tree
     const Vec3 r = b.body->getBodyRotation(s) * b.p_BC;
     F[b.index] = SimTK::SpatialVec(r % (b.m * g), b.m * g);
   }
+  // J^T F on the follower's tree alone (the robot's bodies carry none of these forces).
+  if (!tree_) tree_ = std::make_unique<multibody::ArticulatedTree>(matter_, s, built_.root, servoedJointBodies());
   SimTK::Vector& f = gravity_generalized_;
-  matter_.multiplyBySystemJacobianTranspose(s, F, f);
+  if (f.size() != s.getNU()) f.resize(s.getNU());
+  tree_->multiplyByJacobianTranspose(s, F, f);
   impedance_->slots(s);
   for (const Impedance::Entry& e : impedance_->entries) impedance_->tau_g[e.joint] = -f[e.u];
 }

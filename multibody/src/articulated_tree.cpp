@@ -192,4 +192,41 @@ void ArticulatedTree::calcAccelerations(const SimTK::State& s, const SimTK::Vect
   }
 }
 
+void ArticulatedTree::multiplyByJacobianTranspose(const SimTK::State& s,
+                                                  const SimTK::Vector_<SimTK::SpatialVec>& F_B,
+                                                  SimTK::Vector& f) const {
+  // Each body's force and its subtree's, moved to its origin: a Pin takes the moment about its
+  // axis (H = [a; 0] at the body origin), the Free root all six in its F frame.
+  const SimTK::SpatialVec* F = &F_B[0];
+  for (std::size_t k = 0; k < bodies_.size(); ++k) {
+    const Body& b = bodies_[k];
+    Work& w = work_[k];
+    const SimTK::Transform& X_GB = b.body->getBodyTransform(s);
+    w.p = toEigen(X_GB.p());
+    if (b.parent >= 0) w.a_G = X_GB.R() * b.axis_B;
+    for (int i = 0; i < 3; ++i) {
+      w.z[i] = F[b.index][0][i];
+      w.z[3 + i] = F[b.index][1][i];
+    }
+  }
+  double* out = f.updContiguousScalarData();
+  for (std::size_t k = bodies_.size() - 1; k > 0; --k) {
+    const Body& b = bodies_[k];
+    const Work& w = work_[k];
+    Work& parent = work_[b.parent];
+    out[b.u] = toEigen(w.a_G).dot(w.z.head<3>());
+    const Eigen::Vector3d r = w.p - parent.p, force = w.z.tail<3>();
+    parent.z.head<3>() += w.z.head<3>() + r.cross(force);
+    parent.z.tail<3>() += force;
+  }
+  const Body& root = bodies_[0];
+  const Vec6& F0 = work_[0].z;
+  const SimTK::Vec3 torque_F = ~R_GF_ * SimTK::Vec3(F0[0], F0[1], F0[2]);
+  const SimTK::Vec3 force_F = ~R_GF_ * SimTK::Vec3(F0[3], F0[4], F0[5]);
+  for (int i = 0; i < 3; ++i) {
+    out[root.u + i] = torque_F[i];
+    out[root.u + 3 + i] = force_F[i];
+  }
+}
+
 }  // namespace duet::multibody

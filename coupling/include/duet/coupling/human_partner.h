@@ -15,6 +15,7 @@
 #include "duet/coupling/hand_contact.h"
 #include "duet/human/body.h"
 #include "duet/human/follower.h"
+#include "duet/multibody/articulated_tree.h"
 #include "duet/multibody/builder.h"
 #include "duet/multibody/kinematics.h"
 #include "duet/robot/robot.h"
@@ -169,6 +170,7 @@ class HumanPartner {
   std::vector<BodyMass> body_mass_;           ///< filled on first use
   mutable std::vector<int> joint_q_;          ///< joints' q slots, follower order; on first use
   SimTK::Vector gravity_generalized_;
+  std::unique_ptr<multibody::ArticulatedTree> tree_;  ///< the follower's tree, made on first use
 };
 
 }  // namespace duet::coupling

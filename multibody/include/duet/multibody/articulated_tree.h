@@ -38,6 +38,13 @@ class ArticulatedTree {
                          const SimTK::Vector_<SimTK::SpatialVec>& F_B, SimTK::Vector& udot,
                          SimTK::Vector_<SimTK::SpatialVec>& A_GB) const;
 
+  /// Generalized forces f = J^T F_B of body forces F_B (Ground, at the body origins; the
+  /// tree's entries read) on the tree's mobilities: what Simbody's
+  /// multiplyBySystemJacobianTranspose gives for them, walking this tree alone. Writes the
+  /// tree's entries of f (sized to the system's mobilities). Position stage.
+  void multiplyByJacobianTranspose(const SimTK::State& s, const SimTK::Vector_<SimTK::SpatialVec>& F_B,
+                                   SimTK::Vector& f) const;
+
   /// The tree's bodies, root first, every parent before its children.
   std::vector<SimTK::MobilizedBodyIndex> bodies() const;
 
