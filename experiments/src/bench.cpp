@@ -89,8 +89,8 @@ BenchResult runBench(std::shared_ptr<const robot::RobotModel> model, double dura
   SimTK::Vector udot;
   SimTK::Vector_<SimTK::SpatialVec> A_GB;
   // One evaluation as CoSimulation::evaluate does it with the robot alone: realize Dynamics,
-  // then Robot::calcAccelerations (Newton-Euler for the free base; the articulated-body solve,
-  // used with a partner, costs about twice as much on Debian's Simbody).
+  // then Robot::calcAccelerations (Newton-Euler for the free base; Simbody's articulated-body
+  // solve costs about twice as much on Debian's Simbody).
   b.forward_dynamics_us = timeMicroseconds(n, [&] {
     s.updQ()[0] += 0;  // invalidates Position and above, as an integration step does
     system.realize(s, SimTK::Stage::Dynamics);
