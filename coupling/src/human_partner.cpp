@@ -387,13 +387,13 @@ void HumanPartner::place(SimTK::State& s, double control_period_s) {
 }
 
 SimTK::Vec3 HumanPartner::calcCom(const SimTK::State& s) const {
-  return multibody::calcMassCenter(matter_, s, bodies_);
+  if (mass_points_.empty()) mass_points_ = multibody::findBodyMassPoints(matter_, s, bodies_);
+  return multibody::calcMassCenter(s, mass_points_);
 }
 
 void HumanPartner::updateGravityCompensation(const SimTK::State& s) {
   SimTK::Vector_<SimTK::SpatialVec>& F = gravity_forces_;  // reused: this runs every tick
   if (F.size() != matter_.getNumBodies()) F.resize(matter_.getNumBodies());
-  F.setToZero();
   const Vec3 g(0, 0, -kGravity);
   if (body_mass_.empty())  // mass properties are fixed from the Instance stage on
     for (SimTK::MobilizedBodyIndex b : bodies_) {
@@ -401,12 +401,15 @@ void HumanPartner::updateGravityCompensation(const SimTK::State& s) {
       const SimTK::MassProperties& mp = body.getBodyMassProperties(s);
       body_mass_.push_back(BodyMass{b, &body, mp.getMass(), mp.getMassCenter()});
     }
-  for (const BodyMass& b : body_mass_) {
+  for (const BodyMass& b : body_mass_) {  // every body of the follower's tree
     const Vec3 r = b.body->getBodyRotation(s) * b.p_BC;
     F[b.index] = SimTK::SpatialVec(r % (b.m * g), b.m * g);
   }
+  // J^T F on the follower's tree alone (the robot's bodies carry none of these forces).
+  if (!tree_) tree_ = std::make_unique<multibody::ArticulatedTree>(matter_, s, built_.root, servoedJointBodies());
   SimTK::Vector& f = gravity_generalized_;
-  matter_.multiplyBySystemJacobianTranspose(s, F, f);
+  if (f.size() != s.getNU()) f.resize(s.getNU());
+  tree_->multiplyByJacobianTranspose(s, F, f);
   impedance_->slots(s);
   for (const Impedance::Entry& e : impedance_->entries) impedance_->tau_g[e.joint] = -f[e.u];
 }
@@ -488,6 +491,21 @@ std::vector<SimTK::MobilizedBodyIndex> HumanPartner::servoedJointBodies() const 
   for (std::size_t i = 0; i < joints_.size(); ++i)
     if (human::isLegJoint(joints_[i])) out.push_back(joint_body_[i]);
   return out;
+}
+
+void HumanPartner::fillServoAccelerations(const SimTK::State& s, SimTK::Vector& udot) const {
+  if (servo_slots_.empty())  // the slots are fixed once the Model stage is realized
+    for (std::size_t i = 0; i < joints_.size(); ++i)
+      if (human::isLegJoint(joints_[i])) {
+        const SimTK::MobilizedBody& body = matter_.getMobilizedBody(joint_body_[i]);
+        servo_slots_.push_back(ServoSlot{int(i), int(body.getFirstQIndex(s)), int(body.getFirstUIndex(s))});
+      }
+  const double* q = s.getQ().getContiguousScalarData();
+  const double* u = s.getU().getContiguousScalarData();
+  double* ud = udot.updContiguousScalarData();
+  for (const ServoSlot& slot : servo_slots_)
+    ud[slot.u] = multibody::servoAcceleration(p_.leg_servo, (*q_c_)[slot.joint], (*qdot_c_)[slot.joint],
+                                              q[slot.q], u[slot.u]);
 }
 
 std::vector<human::FollowerEvent> HumanPartner::takeEvents() {

@@ -53,6 +53,31 @@ TimedRun runHold(coupling::CoSimulation& sim, double duration_s) {
   return r;
 }
 
+FloorTimes timeSimbodyFloor(coupling::CoSimulation& sim, int steps) {
+  SimTK::State& s = sim.updState();
+  const SimTK::MultibodySystem& system = sim.system();
+  SimTK::Vector udot;
+  SimTK::Vector_<SimTK::SpatialVec> A_GB;
+  auto cpuPerStep = [&](auto&& solve) {
+    const double cpu0 = processCpuSeconds();
+    for (int i = 0; i < steps; ++i) {
+      s.updQ()[0] += 0;  // invalidates Position and above, as an integration step does
+      system.realize(s, SimTK::Stage::Dynamics);
+      solve();
+    }
+    return (processCpuSeconds() - cpu0) / steps;
+  };
+  FloorTimes t;
+  t.realize_s = cpuPerStep([] {});
+  t.simbody_s = cpuPerStep([&] {
+    sim.matter().calcAccelerationIgnoringConstraints(s, system.getMobilityForces(s, SimTK::Stage::Dynamics),
+                                                     system.getRigidBodyForces(s, SimTK::Stage::Dynamics),
+                                                     udot, A_GB);
+  });
+  t.duet_s = cpuPerStep([&] { sim.calcAccelerations(s, udot, A_GB); });
+  return t;
+}
+
 BenchResult runBench(std::shared_ptr<const robot::RobotModel> model, double duration_s,
                      double walk_s, double trial_s) {
   BenchResult b;
@@ -64,8 +89,8 @@ BenchResult runBench(std::shared_ptr<const robot::RobotModel> model, double dura
   SimTK::Vector udot;
   SimTK::Vector_<SimTK::SpatialVec> A_GB;
   // One evaluation as CoSimulation::evaluate does it with the robot alone: realize Dynamics,
-  // then Robot::calcAccelerations (Newton-Euler for the free base; the articulated-body solve,
-  // used with a partner, costs about twice as much on Debian's Simbody).
+  // then Robot::calcAccelerations (Newton-Euler for the free base; Simbody's articulated-body
+  // solve costs about twice as much on Debian's Simbody).
   b.forward_dynamics_us = timeMicroseconds(n, [&] {
     s.updQ()[0] += 0;  // invalidates Position and above, as an integration step does
     system.realize(s, SimTK::Stage::Dynamics);

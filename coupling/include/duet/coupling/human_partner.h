@@ -15,7 +15,9 @@
 #include "duet/coupling/hand_contact.h"
 #include "duet/human/body.h"
 #include "duet/human/follower.h"
+#include "duet/multibody/articulated_tree.h"
 #include "duet/multibody/builder.h"
+#include "duet/multibody/kinematics.h"
 #include "duet/robot/robot.h"
 
 namespace duet::coupling {
@@ -100,6 +102,9 @@ class HumanPartner {
   /// The bodies of the position-servoed leg joints, and their servo gains.
   std::vector<SimTK::MobilizedBodyIndex> servoedJointBodies() const;
   const multibody::ServoParams& legServo() const { return p_.leg_servo; }
+  /// Writes each servoed leg joint's udot entry: its servo law, as its prescribed Motion gives
+  /// it (the other entries are left as they are). Position and velocity of the state.
+  void fillServoAccelerations(const SimTK::State& s, SimTK::Vector& udot) const;
   const HandContact& hands() const { return *hands_; }
   /// Events since the last call (decisions, commits, lift-offs, landings, reviews).
   std::vector<human::FollowerEvent> takeEvents();
@@ -142,6 +147,11 @@ class HumanPartner {
   std::vector<std::string> joints_;              ///< revolute joints, follower order
   std::vector<SimTK::MobilizedBodyIndex> joint_body_;
   std::shared_ptr<std::vector<double>> q_c_, qdot_c_;  ///< leg servo commands (all joints)
+  struct ServoSlot {
+    int joint, q, u;  ///< index into joints_, and the joint's q and u in the state
+  };
+  mutable std::vector<ServoSlot> servo_slots_;
+  mutable std::vector<multibody::BodyMassPoint> mass_points_;  ///< bodies_'s, for calcCom  ///< fillServoAccelerations', filled on first use
   Impedance* impedance_ = nullptr;               ///< owned by its Force::Custom
   HandContact* hands_ = nullptr;                 ///< owned by its Force::Custom
   std::array<SimTK::Vec3, 2> palm_point_H_;      ///< on each human hand body
@@ -160,6 +170,7 @@ class HumanPartner {
   std::vector<BodyMass> body_mass_;           ///< filled on first use
   mutable std::vector<int> joint_q_;          ///< joints' q slots, follower order; on first use
   SimTK::Vector gravity_generalized_;
+  std::unique_ptr<multibody::ArticulatedTree> tree_;  ///< the follower's tree, made on first use
 };
 
 }  // namespace duet::coupling
