@@ -120,7 +120,7 @@ int runBench(const ModelOptions& o, double duration, double walk_duration, doubl
   // What Simbody alone takes per step of that scene bounds what any change to duet's code can reach.
   const auto floor = duet::experiments::timeSimbodyFloor(*hold_sim);
   auto floorLine = [&](const char* label, double step_s) {
-    const double rtf = hold_sim->params().control_period_s / step_s;
+    const double rtf = hold_sim->integrationStep() / step_s;
     std::ostringstream o;
     o << label << step_s * 1e6 << " us CPU, " << rtf << "x real time, " << rtf / humanoid_rtf
       << " x MuJoCo humanoid, " << rtf / twin.cpu_real_time_factor << " x MuJoCo twin\n";

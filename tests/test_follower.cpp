@@ -73,29 +73,36 @@ TEST(FollowerBalance, AStepLiftsAndLandsOnTheTarget) {
   EXPECT_LT((b.feet()[1].p - Eigen::Vector2d(0.13, -0.08)).norm(), 1e-12);
 }
 
-// A target moved in swing turns the foot's path from where it is (a swing foot cannot jump):
-// the ankle command one tick after the move is within one tick's travel of the one before, and
-// the foot lands on the new target at the planned time.
-TEST(FollowerBalance, ATargetMovedInSwingTurnsThePathWithoutAJump) {
+// A target moved in swing keeps the path's timing and moves its aim smoothly to the new target
+// by the landing: the ankle command's position and velocity stay continuous (C1) and the foot
+// lands on the new target at the planned time.
+TEST(FollowerBalance, ATargetMovedInSwingKeepsThePathSmooth) {
   auto b = makeBalance();
   b.startStep(1, human::FootPose{{0.13, -0.08}, 0}, 0.0);
   const double dt = 1e-3, t_move = b.params().weight_shift_s + 0.4 * b.params().swing_s;
   const human::FootPose moved{{-0.05, -0.20}, 0};
-  Eigen::Vector3d before = Eigen::Vector3d::Zero();
-  double max_step = 0, t_land = -1;
+  Eigen::Vector2d before = Eigen::Vector2d::Zero(), step_before = Eigen::Vector2d::Zero();
+  double max_step = 0, max_step_change = 0, t_land = -1;
   for (int k = 0; k < 2000; ++k) {
     const double t = k * dt;
     if (std::abs(t - t_move) < 0.5 * dt) ASSERT_TRUE(b.retarget(moved, t));
     const auto out = b.update(t, dt, Eigen::Vector2d::Zero());
-    const Eigen::Vector3d p = out.X_W_ankle[1].translation();
-    if (k > 0 && out.swinging[1]) max_step = std::max(max_step, (p - before).head<2>().norm());
+    const Eigen::Vector2d p = out.X_W_ankle[1].translation().head<2>();
+    if (k > 1 && out.swinging[1]) {
+      max_step = std::max(max_step, (p - before).norm());
+      max_step_change = std::max(max_step_change, ((p - before) - step_before).norm());
+    }
+    step_before = p - before;
     before = p;
     if (out.landing) t_land = t;
   }
-  // The fastest the unmoved path goes: 0.15 m in 0.5 s with the quintic's peak speed 1.875x
-  // the mean, 0.56 m/s, i.e. 0.56 mm a tick; the turned path starts from rest again. A jump to
-  // the new path would be tens of millimetres.
-  EXPECT_LT(max_step, 1.0e-3);
+  // Speed: the quintic's peak is 1.875x its mean; the path (0.13 m in 0.5 s) and the aim's
+  // move (0.23 m in the last 0.3 s) give at most 0.49 + 1.43 m/s, 1.9 mm a tick; a jump to the
+  // new path would be tens of millimetres. Acceleration: both quintics' peaks (5.77 D / T^2)
+  // are under 20 m/s^2, 0.02 mm per tick squared; a velocity jump of the old kind (to rest) is
+  // 0.5-1 mm.
+  EXPECT_LT(max_step, 1.9e-3);
+  EXPECT_LT(max_step_change, 0.1e-3);
   EXPECT_NEAR(t_land, b.params().weight_shift_s + b.params().swing_s, 1.5e-3);
   EXPECT_LT((b.feet()[1].p - moved.p).norm(), 1e-12);
 }

@@ -393,7 +393,10 @@ SimTK::Vec3 HumanPartner::calcCom(const SimTK::State& s) const {
 
 void HumanPartner::updateGravityCompensation(const SimTK::State& s) {
   SimTK::Vector_<SimTK::SpatialVec>& F = gravity_forces_;  // reused: this runs every tick
-  if (F.size() != matter_.getNumBodies()) F.resize(matter_.getNumBodies());
+  if (F.size() != matter_.getNumBodies()) {
+    F.resize(matter_.getNumBodies());
+    F.setToZero();  // the robot's entries stay zero: only the follower's bodies are written
+  }
   const Vec3 g(0, 0, -kGravity);
   if (body_mass_.empty())  // mass properties are fixed from the Instance stage on
     for (SimTK::MobilizedBodyIndex b : bodies_) {

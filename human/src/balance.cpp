@@ -130,8 +130,8 @@ void BalanceController::startStep(int foot, const FootPose& target, double t) {
   s.t_lift = t + p_.weight_shift_s;
   s.t_land = s.t_lift + p_.swing_s;
   s.t_done = s.t_land + p_.double_support_s;
-  s.path_from = s.from;
-  s.t_path = s.t_lift;
+  s.aim_from = target;
+  s.t_aim = s.t_lift;
   step_ = s;
   planZmp(t);
 }
@@ -149,19 +149,32 @@ bool BalanceController::retarget(const FootPose& target, double t) {
   if (!step_ || t >= step_->t_lift + p_.retarget_until * p_.swing_s || step_->landed) return false;
   Step& s = *step_;
   if (s.lifted && (target.p != s.to.p || target.yaw != s.to.yaw)) {
-    s.path_from = calcSwingPose(s, t);
-    s.t_path = t;
+    // The path keeps its timing; its end moves from where it is now to the new target by the
+    // landing, smoothly (zero rate at t), so the foot's velocity stays continuous.
+    s.aim_from = calcAim(s, t);
+    s.t_aim = t;
+  } else if (!s.lifted) {
+    s.aim_from = target;
   }
   s.to = target;
   knots_.back().p = 0.5 * (calcSoleCenter(feet_[1 - step_->foot]) + calcSoleCenter(target));
   return true;
 }
 
+FootPose BalanceController::calcAim(const Step& step, double t) const {
+  const double s = smoothstep5((t - step.t_aim) / std::max(step.t_land - step.t_aim, 1e-9));
+  FootPose f = step.aim_from;
+  f.p += s * (step.to.p - step.aim_from.p);
+  f.yaw += s * (step.to.yaw - step.aim_from.yaw);
+  return f;
+}
+
 FootPose BalanceController::calcSwingPose(const Step& step, double t) const {
-  const double s = smoothstep5((t - step.t_path) / std::max(step.t_land - step.t_path, 1e-9));
-  FootPose f = step.path_from;
-  f.p += s * (step.to.p - step.path_from.p);
-  f.yaw += s * (step.to.yaw - step.path_from.yaw);
+  const double s = smoothstep5((t - step.t_lift) / p_.swing_s);
+  const FootPose aim = calcAim(step, t);
+  FootPose f = step.from;
+  f.p += s * (aim.p - step.from.p);
+  f.yaw += s * (aim.yaw - step.from.yaw);
   return f;
 }
 

@@ -114,8 +114,11 @@ bool Follower::isAnswered(const Percept& pc, bool& reviewable) {
     // Without sight of the feet: each robot step shows one weight shift, one torso turn and
     // one sentence; the k-th episode belongs to the k-th step (counted on arrival), and an
     // episode's later levels to its step.
-    const int robot_step = pc.t_episode < pc.t_stimulus ? episode_step_[pc.channel] : ++per_step_seen_[pc.channel];
-    episode_step_[pc.channel] = robot_step;
+    // (Keyed by the episode: its levels may arrive in any order, each with its own delay.)
+    const auto key = std::make_pair(pc.channel, pc.t_episode);
+    auto at = episode_step_.find(key);
+    if (at == episode_step_.end()) at = episode_step_.emplace(key, ++per_step_seen_[pc.channel]).first;
+    const int robot_step = at->second;
     reviewable = robot_step == steps_;
     return robot_step <= steps_;
   }
@@ -201,9 +204,12 @@ double calcDecisionBound(double waited_s, double slack_s) {
 
 bool Follower::evidenceReachesBound(double t) const {
   if (!p_.deliberate) return true;
-  const double seen = perception_.calcRobotStepPeriod(go_tick_t_);
+  // The landings it has seen by go: their stimuli one visual delay before.
+  const double seen = perception_.calcRobotStepPeriod(go_tick_t_ - p_.perception.feet.delay_s);
   const double slack = (std::isnan(seen) ? p_.expected_step_period_s : seen) - balance_.stepDuration();
-  return decision_.footPosterior(pattern_, decision_.bestFoot(pattern_)) >= calcDecisionBound(t - go_tick_t_, slack);
+  const double waited = t - go_tick_t_;
+  if (!(slack > 0) || waited >= slack) return true;  // at chance: whatever the sums' round-off
+  return decision_.footPosterior(pattern_, decision_.bestFoot(pattern_)) >= calcDecisionBound(waited, slack);
 }
 
 void Follower::reconsiderFoot(double t) {

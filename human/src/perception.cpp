@@ -24,8 +24,25 @@ const char* toString(PerceptChannel c) {
 }
 
 Perception::Perception(PerceptionParams p, std::vector<PatternStep> pattern, unsigned seed)
-    : p_(p), pattern_(std::move(pattern)), rng_(seed) {
+    : p_(p), pattern_(std::move(pattern)), seed_(seed) {
   if (pattern_.empty()) throw InputError("follower: the step pattern is empty");
+  // A threshold is its readings' noise SD (calcReadingLikelihood divides by it).
+  for (const auto& [name, c] : {std::pair<const char*, const ChannelParams&>{"force", p_.force},
+                                {"displacement", p_.displacement}, {"torso", p_.torso}, {"sway", p_.sway},
+                                {"feet", p_.feet}})
+    if (c.enabled && !(c.threshold > 0))
+      throw InputError(std::string("follower: the ") + name + " threshold must be > 0, not " + std::to_string(c.threshold));
+}
+
+void Perception::seedReading(Detector d, int episode, int level) {
+  // splitmix64's finaliser over (seed, detector, episode, level): each reading's noise is its
+  // own, so a threshold grazed at one step size and not at another changes that reading only.
+  std::uint64_t z = seed_ ^ (std::uint64_t(d) << 56) ^ (std::uint64_t(std::uint32_t(episode)) << 16) ^ std::uint64_t(level);
+  z += 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  rng_.seed(z ^ (z >> 31));
+  normal_.reset();
 }
 
 double Perception::draw(double sd) { return sd * normal_(rng_); }
@@ -42,6 +59,7 @@ int Perception::calcNewLevel(Episode& e, double m, double thr, bool may_start, b
     if (!may_start || !(m > thr)) return 0;
     e.armed = false;
     e.t_start = t_now_;
+    ++e.count;
     return e.level = 1;
   }
   if (rearm_below_half && m < 0.5 * thr) {
@@ -108,6 +126,7 @@ void Perception::observeForce(const WorldCues& w, double a) {
   if (m <= thr) force_above_since_ = w.t;
   const bool felt = c.enabled && w.t - force_above_since_ >= p_.haptic_hold_s && !self_motion_;
   if (const int level = calcNewLevel(force_, m, thr, felt); level > 0 && felt) {
+    seedReading(Detector::Force, force_.count, level);
     // Step h's cue pushes the hand of its own foot along the step; the other hand reads 0.
     std::vector<Eigen::Vector2d> predicted;
     for (const PatternStep& s : pattern_)
@@ -124,6 +143,7 @@ void Perception::observeTorso(const WorldCues& w, double a) {
   const ChannelParams& c = p_.torso;
   const double dyaw = w.robot_torso_yaw - yaw_base_;
   if (const int level = calcNewLevel(torso_, std::abs(dyaw), c.threshold, c.enabled); level > 0 && c.enabled) {
+    seedReading(Detector::Torso, torso_.count, level);
     const int n = int(pattern_.size());
     std::vector<Eigen::Vector2d> predicted;
     for (int h = 0; h < n; ++h) {
@@ -143,6 +163,7 @@ void Perception::observeSway(const WorldCues& w) {
   const ChannelParams& c = p_.sway;
   const double sway = w.robot_base_offset.y();
   if (const int level = calcNewLevel(sway_, std::abs(sway), c.threshold, c.enabled); level > 0 && c.enabled) {
+    seedReading(Detector::Sway, sway_.count, level);
     std::vector<Eigen::Vector2d> predicted;
     for (const PatternStep& s : pattern_) predicted.emplace_back(s.robot_foot == 1 ? 1.0 : -1.0, 0.0);
     const Eigen::Vector2d x(sway + draw(c.threshold), 0.0);
@@ -162,6 +183,7 @@ void Perception::observeFeet(const WorldCues& w, double dt) {
     Episode& e = feet_[std::size_t(f)];
     // Re-armed only at rest (below): a foot's travel is measured from where it rested.
     if (const int level = calcNewLevel(e, d.norm(), c.threshold, c.enabled, false); level > 0 && c.enabled) {
+      seedReading(f == 0 ? Detector::LeftFoot : Detector::RightFoot, e.count, level);
       std::vector<Eigen::Vector2d> predicted;
       for (const PatternStep& s : pattern_)
         predicted.push_back(s.robot_foot == f ? Eigen::Vector2d(s.displacement.normalized()) : Eigen::Vector2d::Zero());
@@ -172,7 +194,8 @@ void Perception::observeFeet(const WorldCues& w, double dt) {
     if (speed < 0.01) {  // at rest (m/s): a new departure can be seen
       if (!e.armed) landings_.push_back(w.t);  // a departed foot came to rest: landed
       feet_rest_[f] = w.robot_feet[f];
-      e = Episode{};
+      e.armed = true;  // a new episode at the next departure (count kept: each has its own noise)
+      e.level = 0;
     }
   }
 }
@@ -203,6 +226,7 @@ void Perception::observeSpacing(const WorldCues& w, double dt) {
   if (m <= c.threshold) spacing_above_since_ = w.t;
   const bool felt = c.enabled && w.t - spacing_above_since_ >= p_.haptic_hold_s && !self_motion_;
   if (const int level = calcNewLevel(spacing_, m, c.threshold, felt); level > 0 && felt) {
+    seedReading(Detector::Spacing, spacing_.count, level);
     const Eigen::Vector2d x(d + draw(c.threshold), 0.0);
     push({w.t + delay(c), w.t, PerceptChannel::Displacement,
           calcReadingLikelihood(x, c.threshold, level, predictSpacing(w.follower_left)), m / c.threshold, level,
@@ -221,6 +245,7 @@ Word Perception::mishear(const Word& w) {
 
 bool Perception::hear(const SpeechCue& s) {
   if (!p_.audio.enabled) return false;
+  seedReading(Detector::Audio, ++sentences_, 0);
   const std::vector<std::string> words = splitWords(s.words);
   const int n = int(pattern_.size());
   std::vector<double> l(std::size_t(n), 1.0);

@@ -150,8 +150,8 @@ class HumanPartner {
   struct ServoSlot {
     int joint, q, u;  ///< index into joints_, and the joint's q and u in the state
   };
-  mutable std::vector<ServoSlot> servo_slots_;
-  mutable std::vector<multibody::BodyMassPoint> mass_points_;  ///< bodies_'s, for calcCom  ///< fillServoAccelerations', filled on first use
+  mutable std::vector<ServoSlot> servo_slots_;  ///< fillServoAccelerations', filled on first use
+  mutable std::vector<multibody::BodyMassPoint> mass_points_;  ///< bodies_'s, for calcCom
   Impedance* impedance_ = nullptr;               ///< owned by its Force::Custom
   HandContact* hands_ = nullptr;                 ///< owned by its Force::Custom
   std::array<SimTK::Vec3, 2> palm_point_H_;      ///< on each human hand body

@@ -71,7 +71,8 @@ class BalanceController {
   /// Whether the step under way has lifted its foot (false when standing).
   bool hasLifted() const { return step_ && step_->lifted; }
   /// Moves the landing target while the swing is early enough (params().retarget_until). In
-  /// swing the foot turns from where it is towards the new target over the remaining swing.
+  /// swing the path keeps its timing and its aim moves smoothly to the new target by the
+  /// landing: position and velocity stay continuous.
   /// @return whether it was taken.
   bool retarget(const FootPose& target, double t);
 
@@ -105,12 +106,14 @@ class BalanceController {
     FootPose from, to;
     double t_start, t_lift, t_land, t_done;
     bool lifted = false, landed = false;
-    /// The swing goes from `path_from` at t_path to `to` at t_land: lift-off's foot, or where
-    /// the foot was when the target moved in swing (the path turns, it does not jump).
-    FootPose path_from;
-    double t_path = 0;
+    /// What the swing aims at: `to`, or, after the target moved in swing at t_aim, a pose
+    /// that goes smoothly from `aim_from` (the aim then) to `to` by the landing.
+    FootPose aim_from;
+    double t_aim = 0;
   };
-  /// The swing foot's horizontal pose on its path at t.
+  /// The swing's aim at t (calcSwingPose's end point).
+  FootPose calcAim(const Step& s, double t) const;
+  /// The swing foot's horizontal pose at t: the quintic from `from` at lift-off towards the aim.
   FootPose calcSwingPose(const Step& s, double t) const;
   struct Knot {
     double t;

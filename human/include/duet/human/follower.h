@@ -10,6 +10,7 @@
 #include <array>
 #include <limits>
 #include <map>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -203,7 +204,8 @@ class Follower {
   BalanceController::Output last_balance_;
   int step_foot_ = -1, expected_ = 0, steps_ = 0;
   std::map<PerceptChannel, int> per_step_seen_;  ///< once-per-step percepts seen, by channel
-  std::map<PerceptChannel, int> episode_step_;   ///< the robot step of each channel's last episode
+  /// The robot step of each episode (channel, its first crossing's time) seen without the feet.
+  std::map<std::pair<PerceptChannel, double>, int> episode_step_;
 };
 
 }  // namespace duet::human

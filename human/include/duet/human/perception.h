@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <cstdint>
 #include <deque>
 #include <optional>
 #include <random>
@@ -158,7 +159,12 @@ class Perception {
     bool armed = true;
     int level = 0;
     double t_start = 0;  ///< s, the first crossing's
+    int count = 0;       ///< episodes begun so far, this one included
   };
+  enum class Detector { Force, Spacing, Torso, Sway, LeftFoot, RightFoot, Audio };
+  /// Seeds the noise of one reading (its delay and its error) from the perception's seed, the
+  /// detector, the episode and the level (the sentence for speech).
+  void seedReading(Detector d, int episode, int level);
   /// The level a reading of magnitude m reports, 0 when none: the first crossing of thr when
   /// `may_start` (level 1: the threshold is what was crossed), or, within the episode, a new
   /// multiple of thr (a jump is read at its size on the next tick). The episode ends
@@ -192,7 +198,9 @@ class Perception {
 
   PerceptionParams p_;
   std::vector<PatternStep> pattern_;
+  std::uint64_t seed_;
   std::mt19937_64 rng_;
+  int sentences_ = 0;
   std::normal_distribution<double> normal_{0.0, 1.0};
   std::deque<Percept> pending_;
   // Each detector fires once when its signal crosses the threshold and re-arms when the

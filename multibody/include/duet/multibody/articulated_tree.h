@@ -23,8 +23,8 @@ class ArticulatedTree {
   /// The tree whose root is `root`, a MobilizedBody::Free child of Ground with an identity
   /// outboard frame; every other body of it on a MobilizedBody::Pin whose outboard frame's origin
   /// is the body's origin (as buildMultibody makes them). `prescribed`: the tree's bodies whose
-  /// Pin has a Motion; no other body of the tree may have one. Instance stage (mass properties
-  /// are read now and taken as fixed). @throws std::logic_error when the tree is not of that kind.
+  /// Pin has a Motion; no other body of the tree may have one. `s` realized to Model stage at
+  /// least (mass properties are read now and taken as fixed). @throws std::logic_error when the tree is not of that kind.
   ArticulatedTree(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s,
                   SimTK::MobilizedBodyIndex root,
                   const std::vector<SimTK::MobilizedBodyIndex>& prescribed = {});
