@@ -8,6 +8,7 @@
 #include "duet/human/perception.h"
 #include "duet/input_error.h"
 #include "duet/io.h"
+#include "duet/splitmix.h"
 
 namespace duet::experiments {
 
@@ -16,10 +17,9 @@ namespace duet::experiments {
 Rng::Rng(std::uint64_t seed) : state_(seed) {}
 
 std::uint64_t Rng::next() {
-  std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
+  const std::uint64_t x = state_;
+  state_ += 0x9E3779B97F4A7C15ULL;
+  return splitmix64(x);
 }
 
 double Rng::uniform() { return double(next() >> 11) * 0x1.0p-53; }

@@ -36,6 +36,11 @@ Eigen::Vector2d clipToPolygon(const Eigen::Vector2d& p, const std::vector<Eigen:
   return best;
 }
 
+/// a + s (b - a), position and yaw.
+FootPose interpolate(const FootPose& a, const FootPose& b, double s) {
+  return {a.p + s * (b.p - a.p), a.yaw + s * (b.yaw - a.yaw)};
+}
+
 double smoothstep5(double s) {
   s = std::clamp(s, 0.0, 1.0);
   return s * s * s * (10 - 15 * s + 6 * s * s);
@@ -162,20 +167,11 @@ bool BalanceController::retarget(const FootPose& target, double t) {
 }
 
 FootPose BalanceController::calcAim(const Step& step, double t) const {
-  const double s = smoothstep5((t - step.t_aim) / std::max(step.t_land - step.t_aim, 1e-9));
-  FootPose f = step.aim_from;
-  f.p += s * (step.to.p - step.aim_from.p);
-  f.yaw += s * (step.to.yaw - step.aim_from.yaw);
-  return f;
+  return interpolate(step.aim_from, step.to, smoothstep5((t - step.t_aim) / std::max(step.t_land - step.t_aim, 1e-9)));
 }
 
 FootPose BalanceController::calcSwingPose(const Step& step, double t) const {
-  const double s = smoothstep5((t - step.t_lift) / p_.swing_s);
-  const FootPose aim = calcAim(step, t);
-  FootPose f = step.from;
-  f.p += s * (aim.p - step.from.p);
-  f.yaw += s * (aim.yaw - step.from.yaw);
-  return f;
+  return interpolate(step.from, calcAim(step, t), smoothstep5((t - step.t_lift) / p_.swing_s));
 }
 
 Eigen::Isometry3d BalanceController::calcAnkleTarget(int foot, double t) const {

@@ -6,6 +6,7 @@
 
 #include "duet/human/speech.h"
 #include "duet/input_error.h"
+#include "duet/splitmix.h"
 #include "low_pass.h"
 
 namespace duet::human {
@@ -35,13 +36,10 @@ Perception::Perception(PerceptionParams p, std::vector<PatternStep> pattern, uns
 }
 
 void Perception::seedReading(Detector d, int episode, int level) {
-  // splitmix64's finaliser over (seed, detector, episode, level): each reading's noise is its
-  // own, so a threshold grazed at one step size and not at another changes that reading only.
-  std::uint64_t z = seed_ ^ (std::uint64_t(d) << 56) ^ (std::uint64_t(std::uint32_t(episode)) << 16) ^ std::uint64_t(level);
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  rng_.seed(z ^ (z >> 31));
+  // Each reading's noise is its own, so a threshold grazed at one step size and not at
+  // another changes that reading only.
+  rng_.seed(splitmix64(seed_ ^ (std::uint64_t(d) << 56) ^ (std::uint64_t(std::uint32_t(episode)) << 16) ^
+                       std::uint64_t(level)));
   normal_.reset();
 }
 
@@ -322,10 +320,15 @@ int Decision::bestForFoot(const std::vector<PatternStep>& pattern, int foot) con
 }
 
 double Decision::footPosterior(const std::vector<PatternStep>& pattern, int foot) const {
-  double p = 0;
-  for (std::size_t h = 0; h < log_post_.size() && h < pattern.size(); ++h)
-    if (pattern[h].foot == foot) p += posterior(int(h));
-  return p;
+  // One normalisation for the sum (posterior(h) normalises per call).
+  const double m = log_post_[std::size_t(best())];
+  double all = 0, of_foot = 0;
+  for (std::size_t h = 0; h < log_post_.size(); ++h) {
+    const double w = std::exp(log_post_[h] - m);
+    all += w;
+    if (h < pattern.size() && pattern[h].foot == foot) of_foot += w;
+  }
+  return of_foot / all;
 }
 
 int Decision::bestFoot(const std::vector<PatternStep>& pattern) const {
