@@ -409,10 +409,9 @@ void HumanPartner::updateGravityCompensation(const SimTK::State& s) {
     F[b.index] = SimTK::SpatialVec(r % (b.m * g), b.m * g);
   }
   // J^T F on the follower's tree alone (the robot's bodies carry none of these forces).
-  if (!tree_) tree_ = std::make_unique<multibody::ArticulatedTree>(matter_, s, built_.root, servoedJointBodies());
   SimTK::Vector& f = gravity_generalized_;
   if (f.size() != s.getNU()) f.resize(s.getNU());
-  tree_->multiplyByJacobianTranspose(s, F, f);
+  tree(s).multiplyByJacobianTranspose(s, F, f);
   impedance_->slots(s);
   for (const Impedance::Entry& e : impedance_->entries) impedance_->tau_g[e.joint] = -f[e.u];
 }
@@ -487,6 +486,11 @@ std::vector<HumanPartner::JointImpedance> HumanPartner::jointImpedances() const 
     out.push_back(JointImpedance{e.body, e.k, e.d, e.d_step, impedance_->q_ref[e.joint],
                                  share * impedance_->tau_g[e.joint], e.tau_max, e.partner, e.k_c, e.d_c});
   return out;
+}
+
+const multibody::ArticulatedTree& HumanPartner::tree(const SimTK::State& s) const {
+  if (!tree_) tree_ = std::make_unique<multibody::ArticulatedTree>(matter_, s, built_.root, servoedJointBodies());
+  return *tree_;
 }
 
 std::vector<SimTK::MobilizedBodyIndex> HumanPartner::servoedJointBodies() const {

@@ -124,9 +124,6 @@ CoSimulation::CoSimulation(std::shared_ptr<const robot::RobotModel> model, Simul
   if (!p.weld_base) roots.push_back(robot_->built().root);
   if (partner_) roots.push_back(partner_->root());
   for (auto b : roots) free_quaternions_.push_back(matter_.getMobilizedBody(b).getFirstQIndex(state_));
-  if (partner_)
-    partner_tree_ = std::make_unique<multibody::ArticulatedTree>(matter_, state_, partner_->root(),
-                                                                 partner_->servoedJointBodies());
   fault_nan_at_s_ = readFaultTime();
 }
 
@@ -183,7 +180,7 @@ void CoSimulation::calcAccelerations(const SimTK::State& s, SimTK::Vector& udot,
   robot_->calcAccelerations(s, f_u, F_B, udot, A_GB);  // zeroes the follower's entries
   if (partner_) {
     partner_->fillServoAccelerations(s, udot);
-    partner_tree_->calcAccelerations(s, f_u, F_B, udot, A_GB);
+    partner_->tree(s).calcAccelerations(s, f_u, F_B, udot, A_GB);
   }
 }
 

@@ -101,6 +101,9 @@ class HumanPartner {
   std::vector<JointImpedance> jointImpedances() const;
   /// The bodies of the position-servoed leg joints, and their servo gains.
   std::vector<SimTK::MobilizedBodyIndex> servoedJointBodies() const;
+  /// The follower's tree alone (its forward dynamics and J^T), made on first use from `s`
+  /// (Model stage or later), its servoed legs prescribed.
+  const multibody::ArticulatedTree& tree(const SimTK::State& s) const;
   const multibody::ServoParams& legServo() const { return p_.leg_servo; }
   /// Writes each servoed leg joint's udot entry: its servo law, as its prescribed Motion gives
   /// it (the other entries are left as they are). Position and velocity of the state.
@@ -170,7 +173,7 @@ class HumanPartner {
   std::vector<BodyMass> body_mass_;           ///< filled on first use
   mutable std::vector<int> joint_q_;          ///< joints' q slots, follower order; on first use
   SimTK::Vector gravity_generalized_;
-  std::unique_ptr<multibody::ArticulatedTree> tree_;  ///< the follower's tree, made on first use
+  mutable std::unique_ptr<multibody::ArticulatedTree> tree_;  ///< tree()'s, made on first use
 };
 
 }  // namespace duet::coupling

@@ -14,7 +14,6 @@
 
 #include "duet/coupling/ground_contact.h"
 #include "duet/coupling/human_partner.h"
-#include "duet/multibody/articulated_tree.h"
 #include "duet/robot/robot.h"
 
 namespace duet::coupling {
@@ -127,7 +126,6 @@ class CoSimulation {
   class ExternalForces;
   ExternalForces* external_ = nullptr;  ///< owned by its Force::Custom
   std::unique_ptr<HumanPartner> partner_;
-  std::unique_ptr<multibody::ArticulatedTree> partner_tree_;  ///< the follower's forward dynamics
   std::vector<int> free_quaternions_;    ///< first q of each Free mobilizer (w, x, y, z)
   int sole_box_[2] = {-1, -1};
   SimTK::State state_;
