@@ -25,7 +25,7 @@ const char* toString(PerceptChannel c) {
 }
 
 Perception::Perception(PerceptionParams p, std::vector<PatternStep> pattern, unsigned seed)
-    : p_(p), pattern_(std::move(pattern)), seed_(seed) {
+    : p_(p), pattern_(std::move(pattern)), predicted_(predictReadings(pattern_)), seed_(seed) {
   if (pattern_.empty()) throw InputError("follower: the step pattern is empty");
   // A threshold is its readings' noise SD (calcReadingLikelihood divides by it).
   for (const auto& [name, c] : {std::pair<const char*, const ChannelParams&>{"force", p_.force},
@@ -50,6 +50,27 @@ double Perception::delay(const ChannelParams& c) { return std::max(0.0, c.delay_
 Eigen::Vector2d Perception::read(const Eigen::Vector2d& x, double sigma) {
   const double ex = draw(sigma);
   return x + Eigen::Vector2d(ex, draw(sigma));
+}
+
+Perception::Predictions Perception::predictReadings(const std::vector<PatternStep>& pattern) {
+  Predictions r;
+  const int n = int(pattern.size());
+  for (int h = 0; h < n; ++h) {
+    const PatternStep& s = pattern[std::size_t(h)];
+    const Eigen::Vector2d along = s.displacement.normalized();
+    // The torso turns from the previous step's yaw to this one's: the sign of that change.
+    const int change = s.torso_yaw_sign - pattern[std::size_t((h + n - 1) % n)].torso_yaw_sign;
+    r.torso.emplace_back(change > 0 ? 1.0 : change < 0 ? -1.0 : 0.0, 0.0);
+    // Over its left foot (+y) the robot's right foot steps.
+    r.sway.emplace_back(s.robot_foot == 1 ? 1.0 : -1.0, 0.0);
+    for (int i = 0; i < 2; ++i) {
+      // The cue pushes the hand of the step's own foot along the step; the other hand reads 0.
+      r.force[std::size_t(i)].push_back(s.foot == i ? along : Eigen::Vector2d::Zero());
+      // The robot foot of the step moves along it; the other stays.
+      r.feet[std::size_t(i)].push_back(s.robot_foot == i ? along : Eigen::Vector2d::Zero());
+    }
+  }
+  return r;
 }
 
 int Perception::calcNewLevel(Episode& e, double m, double thr, bool may_start, bool rearm_below_half) const {
@@ -125,11 +146,8 @@ void Perception::observeForce(const WorldCues& w, double a) {
   const bool felt = c.enabled && w.t - force_above_since_ >= p_.haptic_hold_s && !self_motion_;
   if (const int level = calcNewLevel(force_, m, thr, felt); level > 0 && felt) {
     seedReading(Detector::Force, force_.count, level);
-    // Step h's cue pushes the hand of its own foot along the step; the other hand reads 0.
-    std::vector<Eigen::Vector2d> predicted;
-    for (const PatternStep& s : pattern_)
-      predicted.push_back(s.foot == side ? Eigen::Vector2d(s.displacement.normalized()) : Eigen::Vector2d::Zero());
-    push({w.t + delay(c), w.t, PerceptChannel::Force, calcReadingLikelihood(read(diff, thr), thr, level, predicted),
+    push({w.t + delay(c), w.t, PerceptChannel::Force,
+          calcReadingLikelihood(read(diff, thr), thr, level, predicted_.force[std::size_t(side)]),
           m / thr, level, force_.t_start});
   }
   for (int i = 0; i < 2; ++i) base[i] += a * (x[i] - base[i]);
@@ -142,14 +160,8 @@ void Perception::observeTorso(const WorldCues& w, double a) {
   const double dyaw = w.robot_torso_yaw - yaw_base_;
   if (const int level = calcNewLevel(torso_, std::abs(dyaw), c.threshold, c.enabled); level > 0 && c.enabled) {
     seedReading(Detector::Torso, torso_.count, level);
-    const int n = int(pattern_.size());
-    std::vector<Eigen::Vector2d> predicted;
-    for (int h = 0; h < n; ++h) {
-      const int change = pattern_[std::size_t(h)].torso_yaw_sign - pattern_[std::size_t((h + n - 1) % n)].torso_yaw_sign;
-      predicted.emplace_back(change > 0 ? 1.0 : change < 0 ? -1.0 : 0.0, 0.0);
-    }
     const Eigen::Vector2d x(dyaw + draw(c.threshold), 0.0);
-    push({w.t + delay(c), w.t, PerceptChannel::Torso, calcReadingLikelihood(x, c.threshold, level, predicted),
+    push({w.t + delay(c), w.t, PerceptChannel::Torso, calcReadingLikelihood(x, c.threshold, level, predicted_.torso),
           std::abs(dyaw) / c.threshold, level, torso_.t_start});
   }
   yaw_base_ += a * (w.robot_torso_yaw - yaw_base_);
@@ -162,10 +174,8 @@ void Perception::observeSway(const WorldCues& w) {
   const double sway = w.robot_base_offset.y();
   if (const int level = calcNewLevel(sway_, std::abs(sway), c.threshold, c.enabled); level > 0 && c.enabled) {
     seedReading(Detector::Sway, sway_.count, level);
-    std::vector<Eigen::Vector2d> predicted;
-    for (const PatternStep& s : pattern_) predicted.emplace_back(s.robot_foot == 1 ? 1.0 : -1.0, 0.0);
     const Eigen::Vector2d x(sway + draw(c.threshold), 0.0);
-    push({w.t + delay(c), w.t, PerceptChannel::Sway, calcReadingLikelihood(x, c.threshold, level, predicted),
+    push({w.t + delay(c), w.t, PerceptChannel::Sway, calcReadingLikelihood(x, c.threshold, level, predicted_.sway),
           std::abs(sway) / c.threshold, level, sway_.t_start});
   }
 }
@@ -182,11 +192,9 @@ void Perception::observeFeet(const WorldCues& w, double dt) {
     // Re-armed only at rest (below): a foot's travel is measured from where it rested.
     if (const int level = calcNewLevel(e, d.norm(), c.threshold, c.enabled, false); level > 0 && c.enabled) {
       seedReading(f == 0 ? Detector::LeftFoot : Detector::RightFoot, e.count, level);
-      std::vector<Eigen::Vector2d> predicted;
-      for (const PatternStep& s : pattern_)
-        predicted.push_back(s.robot_foot == f ? Eigen::Vector2d(s.displacement.normalized()) : Eigen::Vector2d::Zero());
       push({w.t + delay(c), w.t, PerceptChannel::Feet,
-            calcReadingLikelihood(read(d, c.threshold), c.threshold, level, predicted), d.norm() / c.threshold, level,
+            calcReadingLikelihood(read(d, c.threshold), c.threshold, level, predicted_.feet[std::size_t(f)]),
+            d.norm() / c.threshold, level,
             e.t_start});
     }
     if (speed < 0.01) {  // at rest (m/s): a new departure can be seen

@@ -162,6 +162,14 @@ class Perception {
     int count = 0;       ///< episodes begun so far, this one included
   };
   enum class Detector { Force, Spacing, Torso, Sway, LeftFoot, RightFoot, Audio };
+  /// Each step's predicted reading direction per channel (calcReadingLikelihood's `predicted`),
+  /// fixed by the pattern; the spacing's depends on the follower's heading (predictSpacing).
+  struct Predictions {
+    std::vector<Eigen::Vector2d> torso, sway;
+    std::array<std::vector<Eigen::Vector2d>, 2> force;  ///< by the felt hand (0 left, 1 right)
+    std::array<std::vector<Eigen::Vector2d>, 2> feet;   ///< by the robot foot seen moving
+  };
+  static Predictions predictReadings(const std::vector<PatternStep>& pattern);
   /// Seeds the noise of one reading (its delay and its error) from the perception's seed, the
   /// detector, the episode and the level (the sentence for speech).
   void seedReading(Detector d, int episode, int level);
@@ -198,6 +206,7 @@ class Perception {
 
   PerceptionParams p_;
   std::vector<PatternStep> pattern_;
+  Predictions predicted_;
   std::uint64_t seed_;
   std::mt19937_64 rng_;
   int sentences_ = 0;
